@@ -38,8 +38,9 @@ def main() -> None:
         "feet_ik": _time(lambda: feet_ik(geom, np.zeros(3), A, p, R, p * [1, -1, 1], R), 2000),
     }
     kf = AttitudeKalman()
-    rows["AttitudeKalman.step"] = _time(lambda: kf.step([0.0, 0.01, 0.0], [0.1, 0.0, 9.8],
-                                                        0.005), 5000)
+    rows["AttitudeKalman.step"] = _time(
+        lambda: kf.step([0.0, 0.01, 0.0], [0.1, 0.0, 9.8], 0.005), 5000
+    )
     print(f"baseline 3x3 matmul: {base * 1e6:.2f} us")
     for k, v in rows.items():
         print(f"{k:22s} {v * 1e6:8.1f} us  = {v / base:7.1f} x baseline")
@@ -53,8 +54,10 @@ def main() -> None:
         t1 = time.perf_counter()
         pat.joint_angles(geom)
         t2 = time.perf_counter()
-        print(f"{gen.__name__:16s} {plan.duration:.1f} s pattern: generate {t1 - t0:.3f} s, "
-              f"IK {t2 - t1:.3f} s -> {plan.duration / (t2 - t0):.0f}x real time")
+        print(
+            f"{gen.__name__:16s} {plan.duration:.1f} s pattern: generate {t1 - t0:.3f} s, "
+            f"IK {t2 - t1:.3f} s -> {plan.duration / (t2 - t0):.0f}x real time"
+        )
 
 
 if __name__ == "__main__":

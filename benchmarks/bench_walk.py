@@ -41,8 +41,11 @@ def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
         t = time.perf_counter()
         mujoco.mj_step(sim.model, sim.data, n * sim.substeps)
         best["bare"] = max(best["bare"], sim_time / (time.perf_counter() - t))
-        for key, c, log in (("loop", ctl, False), ("loop_log", ctl, True),
-                            ("open_log", ctl_open, True)):
+        for key, c, log in (
+            ("loop", ctl, False),
+            ("loop_log", ctl, True),
+            ("open_log", ctl_open, True),
+        ):
             obs = sim.reset(c.q_initial, base_xy=c.initial_base_xy)
             c.reset()
             res = run_closed_loop(sim, c, n, log=log, observation=obs)
@@ -60,11 +63,13 @@ def main() -> None:
     a = ap.parse_args()
     for robot in a.robot or ["hansaram7", "hrp2lr"]:
         r = bench(robot, a.steps, a.repeat)
-        print(f"{robot}: bare MuJoCo {r['bare']:.1f}x real time | closed loop {r['loop']:.1f}x "
-              f"(cost {r['bare'] / r['loop']:.2f}x bare) | closed loop + log "
-              f"{r['loop_log']:.1f}x (cost {r['bare'] / r['loop_log']:.2f}x bare) | "
-              f"feedback off + log {r['open_log']:.1f}x | "
-              f"pattern+IK preparation {r['prep_s']:.2f} s")
+        print(
+            f"{robot}: bare MuJoCo {r['bare']:.1f}x real time | closed loop {r['loop']:.1f}x "
+            f"(cost {r['bare'] / r['loop']:.2f}x bare) | closed loop + log "
+            f"{r['loop_log']:.1f}x (cost {r['bare'] / r['loop_log']:.2f}x bare) | "
+            f"feedback off + log {r['open_log']:.1f}x | "
+            f"pattern+IK preparation {r['prep_s']:.2f} s"
+        )
 
 
 if __name__ == "__main__":

@@ -40,10 +40,12 @@ def test_switch_limits_midpoint_monotone_and_smooth():
 
 def test_damping_step_limits_hand_computed():
     # sigma = 1: pure lift at v; sigma = 0: exponential return at omega.
-    assert damping_step(0.001, 1.0, 0.15, 32.0, 0.005) == pytest.approx(0.001 + 0.15 * 0.005,
-                                                                        abs=1e-15)
-    assert damping_step(0.001, 0.0, 0.15, 32.0, 0.005) == pytest.approx(0.001 * math.exp(-0.16),
-                                                                        abs=1e-15)
+    assert damping_step(0.001, 1.0, 0.15, 32.0, 0.005) == pytest.approx(
+        0.001 + 0.15 * 0.005, abs=1e-15
+    )
+    assert damping_step(0.001, 0.0, 0.15, 32.0, 0.005) == pytest.approx(
+        0.001 * math.exp(-0.16), abs=1e-15
+    )
     # sigma = 0.5: c = 16/s, b = 0.075 m/s, x = 0.08:
     # dz = 1e-3 e^-0.08 + 0.075 (1 - e^-0.08)/16
     expected = 1e-3 * math.exp(-0.08) + 0.075 * (1 - math.exp(-0.08)) / 16.0
@@ -54,12 +56,14 @@ def test_damping_step_matches_ode_of_eq_12():
     # For sigma held over a sample, the step is the exact solution of eq. (12): compare with an
     # RK45 solution at rtol 1e-10 (agreement to 1e-12 m).
     for sigma in (0.0, 0.3, 0.9, 1.0):
+
         def rhs(t, y, sigma=sigma):
             return [sigma * 0.15 - (1 - sigma) * 32.0 * y[0]]
 
         sol = solve_ivp(rhs, (0, 0.005), [0.002], rtol=1e-10, atol=1e-14)
-        assert damping_step(0.002, sigma, 0.15, 32.0, 0.005) == pytest.approx(sol.y[0, -1],
-                                                                             abs=1e-12)
+        assert damping_step(0.002, sigma, 0.15, 32.0, 0.005) == pytest.approx(
+            sol.y[0, -1], abs=1e-12
+        )
 
 
 def test_damping_controller_lifts_under_large_force_and_returns():
@@ -83,8 +87,9 @@ def test_damping_controller_lifts_under_large_force_and_returns():
 
 
 def test_damping_max_offset_and_no_control_baseline():
-    p = DampingLandingParams(dt=0.005, v_mps=0.15, omega_per_s=32.0, sigma_off_N=1.0,
-                             sigma_on_N=2.0, max_offset_m=0.001)
+    p = DampingLandingParams(
+        dt=0.005, v_mps=0.15, omega_per_s=32.0, sigma_off_N=1.0, sigma_on_N=2.0, max_offset_m=0.001
+    )
     c = DampingLandingController(p)
     for _ in range(10):
         c.step(50.0, 0.0)
@@ -95,8 +100,14 @@ def test_damping_max_offset_and_no_control_baseline():
 
 
 def test_contact_detector_phases_follow_filtered_force():
-    p = ContactPhaseParams(dt=0.005, filter_time_constant_s=0.01, touchdown_N=2.0, liftoff_N=1.0,
-                           support_N=20.0, settle_rate_N_per_s=200.0)
+    p = ContactPhaseParams(
+        dt=0.005,
+        filter_time_constant_s=0.01,
+        touchdown_N=2.0,
+        liftoff_N=1.0,
+        support_N=20.0,
+        settle_rate_N_per_s=200.0,
+    )
     d = ContactPhaseDetector(p)
     d.reset()
     a = math.exp(-0.5)
@@ -126,7 +137,13 @@ def test_contact_detector_phases_follow_filtered_force():
 
 def test_contact_params_checks():
     with pytest.raises(ParameterError, match="touchdown_N"):
-        ContactPhaseParams(dt=0.005, filter_time_constant_s=0.01, touchdown_N=1.0,
-                           liftoff_N=1.0, support_N=20.0, settle_rate_N_per_s=200.0)
+        ContactPhaseParams(
+            dt=0.005,
+            filter_time_constant_s=0.01,
+            touchdown_N=1.0,
+            liftoff_N=1.0,
+            support_N=20.0,
+            settle_rate_N_per_s=200.0,
+        )
     p = ContactPhaseParams.for_weight(5.3, 0.005)
     assert p.touchdown_N == pytest.approx(0.05 * 5.3 * 9.81)

@@ -111,13 +111,13 @@ def test_energy_on_prescribed_kick_negative_without_pc_and_restored_with_pc():
     # f(k): for f(k) = 5 k N, W(k) = W(1) (-1)^(k-1) / (k-1)!, with W(1) = 5 N * (-0.5 mm).
     w1 = -0.0025
     for k in range(1, 13):
-        assert energies[k] == pytest.approx(w1 * (-1) ** (k - 1) / math.factorial(k - 1),
-                                            abs=1e-15)
+        assert energies[k] == pytest.approx(w1 * (-1) ** (k - 1) / math.factorial(k - 1), abs=1e-15)
     # From 5 samples after touchdown on, |W| <= |W(1)| / 5! < 1 % of the kick (the seed's
     # "passive by five steps"), and exactly 0 (rounding 1e-12 J) once the force stops changing.
     assert all(abs(energies[k]) <= abs(w1) / 120.0 + 1e-15 for k in range(6, 13))
     assert all(abs(energies[k]) <= 1e-12 for k in range(13, n) if modes[k] is LandingMode.CONTACT)
     assert min(energies) * 10.0 > w_none.min()  # most negative W >= 10x smaller in magnitude
+
 
 def _servo_landing(controller, *, n=60, dt=0.005, k_ground=2.0e4, c_ground=50.0, t_servo=0.01):
     """Closed loop: plan descends at 5 cm/s to 5 mm below a spring-damper ground (z = 0) and
@@ -162,7 +162,7 @@ def test_energy_on_closed_loop_landing_with_servo_lag():
     assert abs(w_min) * 10.0 < abs(w0.min())
     # landing impact window (10 samples = 50 ms after touchdown; later the return of eq. (11)
     # brings the foot back to the plan, i.e. into this too-high ground, by design):
-    assert f1[td:td + 10].max() < 0.2 * f0[td:td + 10].max()
+    assert f1[td : td + 10].max() < 0.2 * f0[td : td + 10].max()
 
 
 def test_stable_landing_resets_po_and_offset_returns_by_eq_11():
@@ -192,6 +192,7 @@ def test_stable_landing_resets_po_and_offset_returns_by_eq_11():
     expected = e0 * (1.0 + nn * (1.0 - rho)) * rho**nn
     np.testing.assert_allclose(offsets[first_support:], expected, atol=1e-15)
 
+
 def test_recovery_gains_give_double_discrete_pole_and_stability_region_checked():
     k, d = recovery_gains(0.05, 0.005)
     roots = np.roots([1.0, k + d - 2.0, 1.0 - d])
@@ -204,22 +205,42 @@ def test_recovery_gains_give_double_discrete_pole_and_stability_region_checked()
 
 
 def test_stable_boundary_hand_computed_and_keeps_zmp_at_margin():
-    dz_max, dz_rate = stable_boundary(mass_kg=5.3, leg_mass_kg=1.0, sole_half_width_m=0.02,
-                                      foot_separation_m=0.07, com_height_m=0.25,
-                                      hip_to_support_m=0.05, dt=0.005, zmp_margin=0.5)
+    dz_max, dz_rate = stable_boundary(
+        mass_kg=5.3,
+        leg_mass_kg=1.0,
+        sole_half_width_m=0.02,
+        foot_separation_m=0.07,
+        com_height_m=0.25,
+        hip_to_support_m=0.05,
+        dt=0.005,
+        zmp_margin=0.5,
+    )
     assert dz_max == pytest.approx(0.5 * 0.02 * 0.07 / 0.25, rel=1e-12)
     assert dz_rate == pytest.approx(0.5 * 0.02 * 5.3 * 9.81 * 0.005**2 / (1.0 * 0.05), rel=1e-12)
     # the leg's reaction m_leg * dz/dt^2 at lever 0.05 m over the weight is the allowed ZMP shift
     assert 1.0 * dz_rate / 0.005**2 * 0.05 / (5.3 * 9.81) == pytest.approx(0.01, rel=1e-12)
     # the boundary grows with dt^2 (a longer sample allows a larger change at the same ZMP shift)
-    _, dz_rate2 = stable_boundary(mass_kg=5.3, leg_mass_kg=1.0, sole_half_width_m=0.02,
-                                  foot_separation_m=0.07, com_height_m=0.25,
-                                  hip_to_support_m=0.05, dt=0.010, zmp_margin=0.5)
+    _, dz_rate2 = stable_boundary(
+        mass_kg=5.3,
+        leg_mass_kg=1.0,
+        sole_half_width_m=0.02,
+        foot_separation_m=0.07,
+        com_height_m=0.25,
+        hip_to_support_m=0.05,
+        dt=0.010,
+        zmp_margin=0.5,
+    )
     assert dz_rate2 == pytest.approx(4.0 * dz_rate, rel=1e-12)
     with pytest.raises(ParameterError, match="leg_mass_kg"):
-        stable_boundary(mass_kg=5.3, leg_mass_kg=6.0, sole_half_width_m=0.02,
-                        foot_separation_m=0.07, com_height_m=0.25, hip_to_support_m=0.05,
-                        dt=0.005)
+        stable_boundary(
+            mass_kg=5.3,
+            leg_mass_kg=6.0,
+            sole_half_width_m=0.02,
+            foot_separation_m=0.07,
+            com_height_m=0.25,
+            hip_to_support_m=0.05,
+            dt=0.005,
+        )
 
 
 def test_from_paper_values():

@@ -55,8 +55,16 @@ def test_body_pose_eq_16_rotates_about_com():
 
 
 def test_lip_eq_21_22_signs_and_stability_check():
-    p = LIPParams(dt=0.01, mass_kg=31.0, com_height_m=0.7, k_x=1000.0, d_x=100.0, k_y=1000.0,
-                  d_y=100.0, rate_filter_s=0.0)
+    p = LIPParams(
+        dt=0.01,
+        mass_kg=31.0,
+        com_height_m=0.7,
+        k_x=1000.0,
+        d_x=100.0,
+        k_y=1000.0,
+        d_y=100.0,
+        rate_filter_s=0.0,
+    )
     s = LIPStabilizer(p)
     pd = np.array([[0.0, -0.06, -0.7], [0.0, 0.06, -0.7]])
     # feet 2 cm behind and 1 cm to the right of plan: r = -(p1+p2)/2, so dx = +0.02, dy = +0.01
@@ -68,8 +76,9 @@ def test_lip_eq_21_22_signs_and_stability_check():
     tau = s.step(pf + np.array([-0.001, 0.0, 0.0]), pd)  # dx grows 1 mm in 10 ms: rate 0.1 m/s
     assert tau[1] == pytest.approx(-1000.0 * 0.021 - 100.0 * 0.1)
     with pytest.raises(ParameterError, match="k_x"):
-        LIPParams(dt=0.01, mass_kg=31.0, com_height_m=0.7, k_x=300.0, d_x=1.0, k_y=1000.0,
-                  d_y=1.0)  # k_x < M g = 304 N m/m: the LIP would fall
+        LIPParams(
+            dt=0.01, mass_kg=31.0, com_height_m=0.7, k_x=300.0, d_x=1.0, k_y=1000.0, d_y=1.0
+        )  # k_x < M g = 304 N m/m: the LIP would fall
 
 
 def test_lip_closed_loop_on_eq_19_converges():
@@ -93,8 +102,7 @@ def test_impact_absorber_thresholds_and_scaling():
     assert a.step(390.0) == pytest.approx(dz * math.exp(-0.032))  # below 400 N: return
     s = ImpactAbsorberParams.scaled_to_weight(62.0)
     assert (s.off_N, s.on_N) == pytest.approx((800.0, 820.0))
-    np.testing.assert_allclose(a.step_feet(np.array([300.0, 200.0]), np.zeros(2)),
-                               [a.dz, a.dz])
+    np.testing.assert_allclose(a.step_feet(np.array([300.0, 200.0]), np.zeros(2)), [a.dz, a.dz])
 
 
 def test_distribution_single_double_trim_gamma():
@@ -120,8 +128,9 @@ def test_distribution_single_double_trim_gamma():
 
 def test_foot_elevation_eq_34_35():
     np.testing.assert_allclose(foot_elevation([0.0, 0.0], 0.002, 0.004), [0.004, 0.0])
-    np.testing.assert_allclose(foot_elevation([0.1, 0.2], np.array([0.001, 0.0]), 0.0),
-                               [0.101, 0.2])
+    np.testing.assert_allclose(
+        foot_elevation([0.1, 0.2], np.array([0.001, 0.0]), 0.0), [0.101, 0.2]
+    )
 
 
 def test_contact_limits_eq_6_7():
@@ -168,11 +177,22 @@ def _inputs(phase=RunPhase.DOUBLE, fz=(152.0, 152.0), tau_x=0.0):
     pd = np.array([[0.0, -0.06, -0.7], [0.0, 0.06, -0.7]])
     eye = np.stack([np.eye(3), np.eye(3)])
     f = np.array([[0, 0, fz[0]], [0, 0, fz[1]]], float)
-    return RunningInputs(phase=phase, f_d=f.copy(), tau_d=np.zeros((2, 3)), f=f,
-                         tau=np.array([[tau_x, 0, 0], [0, 0, 0]], float), rp=np.zeros(2),
-                         rp_d=np.zeros(2), gyro=np.zeros(2), gyro_d=np.zeros(2),
-                         r_body_d=np.eye(3), p_feet=pd.copy(), r_feet=eye, p_feet_d=pd,
-                         r_feet_d=eye)
+    return RunningInputs(
+        phase=phase,
+        f_d=f.copy(),
+        tau_d=np.zeros((2, 3)),
+        f=f,
+        tau=np.array([[tau_x, 0, 0], [0, 0, 0]], float),
+        rp=np.zeros(2),
+        rp_d=np.zeros(2),
+        gyro=np.zeros(2),
+        gyro_d=np.zeros(2),
+        r_body_d=np.eye(3),
+        p_feet=pd.copy(),
+        r_feet=eye,
+        p_feet_d=pd,
+        r_feet_d=eye,
+    )
 
 
 def test_running_stabilizer_nominal_is_identity_and_ablation_and_popc_hook():
@@ -191,8 +211,7 @@ def test_running_stabilizer_nominal_is_identity_and_ablation_and_popc_hook():
     # Impact: 1000 N total lifts both feet; with the PO/PC hook each foot gets its own offset.
     hit = _inputs(phase=RunPhase.RIGHT, fz=(1000.0, 0.0))
     assert st.step(hit).dz_a[0] > 0
-    po = RunningStabilizer(_stabilizer(), landing=PoPcFeet(PoPcParams(dt=0.001,
-                                                                      dz_pc_max_m=0.01)))
+    po = RunningStabilizer(_stabilizer(), landing=PoPcFeet(PoPcParams(dt=0.001, dz_pc_max_m=0.01)))
     po.step(_inputs(phase=RunPhase.FLIGHT, fz=(0.0, 0.0)))
     y = _inputs(phase=RunPhase.RIGHT, fz=(1000.0, 0.0))
     y.p_feet_d = y.p_feet_d - np.array([0.0, 0.0, 0.001])  # plan pushes 1 mm down under load

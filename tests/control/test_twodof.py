@@ -26,8 +26,7 @@ def _closed_loop(params, ref, q_e, gain):
 
 @pytest.mark.parametrize("t_const", [0.04, 0.07])
 def test_step_response_is_g_r_and_reaches_63_percent_at_t(t_const):
-    p = TwoDofParams(dt=DT, plant_gain=-K_E, ref_time_constant_s=t_const,
-                     q_time_constant_s=t_const)
+    p = TwoDofParams(dt=DT, plant_gain=-K_E, ref_time_constant_s=t_const, q_time_constant_s=t_const)
     n = 400
     y = _closed_loop(p, np.ones(n), np.zeros(n), -K_E)
     k = round(t_const / DT)
@@ -75,8 +74,15 @@ def test_force_difference_plant_sign_and_release_and_limit():
     c.step(0.0, 100.0)
     u0 = c.u
     assert c.step(0.0, 100.0, active=False) == pytest.approx(u0 * math.exp(-DT / 0.05), rel=1e-12)
-    lim = TwoDofTorqueController(TwoDofParams(dt=DT, plant_gain=-K_E, ref_time_constant_s=0.04,
-                                              q_time_constant_s=0.04, output_limit=1e-4))
+    lim = TwoDofTorqueController(
+        TwoDofParams(
+            dt=DT,
+            plant_gain=-K_E,
+            ref_time_constant_s=0.04,
+            q_time_constant_s=0.04,
+            output_limit=1e-4,
+        )
+    )
     for _ in range(100):
         lim.step(0.0, 50.0)
     assert abs(lim.u) == 1e-4

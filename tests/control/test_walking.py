@@ -23,8 +23,17 @@ OMEGA = math.sqrt(G / ZC)
 
 
 def _params(**kw) -> WalkingStabilizerParams:
-    base = dict(omega=OMEGA, k_zmp=1.0, k_dcm=OMEGA, t_bias=0.0, max_shift=0.05, foot_damping=100.0,
-                t_recover=0.2, max_foot_rotation=0.1, dt=0.005)
+    base = dict(
+        omega=OMEGA,
+        k_zmp=1.0,
+        k_dcm=OMEGA,
+        t_bias=0.0,
+        max_shift=0.05,
+        foot_damping=100.0,
+        t_recover=0.2,
+        max_foot_rotation=0.1,
+        dt=0.005,
+    )
     base.update(kw)
     return WalkingStabilizerParams(**base)
 
@@ -91,8 +100,9 @@ def test_single_support_torque_target_puts_the_cop_on_the_desired_zmp():
     tau = st.desired_torques(np.array([0.3, 0.06]), fz, pos, R, np.array([True, False]))
     assert -tau[0, 1] / fz[0] == pytest.approx(0.05, abs=1e-15)
     # double support: each foot's CoP at its sole point
-    tau = st.desired_torques(np.array([0.05, 0.0]), np.array([150.0, 150.0]), pos, R,
-                             np.array([True, True]))
+    tau = st.desired_torques(
+        np.array([0.05, 0.0]), np.array([150.0, 150.0]), pos, R, np.array([True, True])
+    )
     assert np.all(tau == 0.0)
 
 
@@ -118,7 +128,7 @@ class _CompliantLipm:
     def advance(self, delta_new: float) -> None:
         v_new = (delta_new - self.delta) / self.dt
         a_cmd = (v_new - self.v) / self.dt
-        self.rd += self.dt * (-self.w_r**2 * self.r - a_cmd)
+        self.rd += self.dt * (-(self.w_r**2) * self.r - a_cmd)
         self.r += self.dt * self.rd
         self.delta, self.v = delta_new, v_new
 
@@ -146,10 +156,10 @@ def test_dcm_loop_removes_a_static_zmp_bias_where_the_leaky_integrator_diverges(
     old = _run(plant, leaky, 10.0)
     # linear divergence exp((kT-1) t/T) = e^10 from a 5 mm start: far beyond 10 cm
     assert abs(old[-1, 0]) > 0.1
-    fb = ZmpDcmFeedback(_params(k_zmp=2.0, k_dcm=OMEGA, t_bias=8.0 / OMEGA, dt=dt,
-                                max_shift=1.0))
-    new = _run(_CompliantLipm(w_r, dt, b=b), lambda z: fb.step(np.array([z, 0.0]),
-                                                               np.zeros(2))[0], 40.0)
+    fb = ZmpDcmFeedback(_params(k_zmp=2.0, k_dcm=OMEGA, t_bias=8.0 / OMEGA, dt=dt, max_shift=1.0))
+    new = _run(
+        _CompliantLipm(w_r, dt, b=b), lambda z: fb.step(np.array([z, 0.0]), np.zeros(2))[0], 40.0
+    )
     # slowest pole ~ 1/t_bias = 0.5 1/s: 40 s is 20 time constants (residual ~ 2e-9 of b);
     # 1e-6 m leaves room for the Euler discretisation
     assert new[-1, 0] == pytest.approx(-b, abs=1e-6)
@@ -158,8 +168,9 @@ def test_dcm_loop_removes_a_static_zmp_bias_where_the_leaky_integrator_diverges(
     # loop settles at delta = +b omega/k_dcm instead (it cannot see the bias): the estimate is
     # what makes the correction go the right way
     fb0 = ZmpDcmFeedback(_params(k_zmp=2.0, k_dcm=OMEGA, t_bias=0.0, dt=dt, max_shift=1.0))
-    plain = _run(_CompliantLipm(w_r, dt, b=b), lambda z: fb0.step(np.array([z, 0.0]),
-                                                                  np.zeros(2))[0], 40.0)
+    plain = _run(
+        _CompliantLipm(w_r, dt, b=b), lambda z: fb0.step(np.array([z, 0.0]), np.zeros(2))[0], 40.0
+    )
     assert plain[-1, 0] == pytest.approx(b, abs=1e-6)
 
 
@@ -168,14 +179,16 @@ def test_rocking_mode_is_damped_as_designed():
     the amplitude decays at zeta w_r; without feedback it does not decay."""
     w_r, zeta, dt = 15.0, 0.3, 0.0005
     k = rocking_mode_zmp_gain(OMEGA, w_r, zeta, OMEGA)
-    fb = ZmpDcmFeedback(_params(k_zmp=k, k_dcm=OMEGA, t_bias=8.0 / OMEGA, dt=dt,
-                                max_shift=1.0))
-    res = _run(_CompliantLipm(w_r, dt, r0=0.002), lambda z: fb.step(np.array([z, 0.0]),
-                                                                     np.zeros(2))[0], 1.5)
+    fb = ZmpDcmFeedback(_params(k_zmp=k, k_dcm=OMEGA, t_bias=8.0 / OMEGA, dt=dt, max_shift=1.0))
+    res = _run(
+        _CompliantLipm(w_r, dt, r0=0.002),
+        lambda z: fb.step(np.array([z, 0.0]), np.zeros(2))[0],
+        1.5,
+    )
     r = res[:, 2]
     period = 2 * math.pi / w_r
     n = int(round(period / dt))
-    amp = np.array([np.abs(r[i:i + n]).max() for i in range(0, len(r) - n, n)])
+    amp = np.array([np.abs(r[i : i + n]).max() for i in range(0, len(r) - n, n)])
     rate = -np.polyfit(np.arange(len(amp)) * period, np.log(amp), 1)[0]
     # the design neglects the slow DCM/bias poles and the delta'' they add: 25 % covers it
     # (undamped would be rate ~ 0, twice the damping 9 1/s)
@@ -207,9 +220,14 @@ def test_foot_damping_torque_error_decays_with_t_torque():
 
 
 def test_design_derives_gains_and_checks_them():
-    p = WalkingStabilizerParams.design(com_height=0.6, mass=31.0, dt=0.005,
-                                       ankle_stiffness=5714.0, rocking_stiffness=3333.0,
-                                       sole_length=0.17)
+    p = WalkingStabilizerParams.design(
+        com_height=0.6,
+        mass=31.0,
+        dt=0.005,
+        ankle_stiffness=5714.0,
+        rocking_stiffness=3333.0,
+        sole_length=0.17,
+    )
     assert p.omega == pytest.approx(OMEGA, rel=1e-12)
     assert p.k_dcm == pytest.approx(OMEGA, rel=1e-12)
     assert p.foot_damping == pytest.approx(5714.0 * 0.05, rel=1e-12)
@@ -218,17 +236,34 @@ def test_design_derives_gains_and_checks_them():
     assert p.k_zmp == pytest.approx(k_eff / (1 - 2 * k_eff / OMEGA), rel=1e-12)
     assert p.t_bias == pytest.approx(8 / OMEGA, rel=1e-12)
     with pytest.raises(ParameterError, match="rocking_stiffness"):  # softer than gravity
-        WalkingStabilizerParams.design(com_height=0.6, mass=31.0, dt=0.005,
-                                       ankle_stiffness=5714.0, rocking_stiffness=100.0,
-                                       sole_length=0.17)
+        WalkingStabilizerParams.design(
+            com_height=0.6,
+            mass=31.0,
+            dt=0.005,
+            ankle_stiffness=5714.0,
+            rocking_stiffness=100.0,
+            sole_length=0.17,
+        )
     with pytest.raises(ParameterError, match="t_torque"):  # below two control periods
-        WalkingStabilizerParams.design(com_height=0.6, mass=31.0, dt=0.005,
-                                       ankle_stiffness=5714.0, rocking_stiffness=3333.0,
-                                       sole_length=0.17, t_torque=0.005)
+        WalkingStabilizerParams.design(
+            com_height=0.6,
+            mass=31.0,
+            dt=0.005,
+            ankle_stiffness=5714.0,
+            rocking_stiffness=3333.0,
+            sole_length=0.17,
+            t_torque=0.005,
+        )
     with pytest.raises(ParameterError, match="t_recover"):  # ankle too soft to hold m g z
-        WalkingStabilizerParams.design(com_height=0.6, mass=31.0, dt=0.005,
-                                       ankle_stiffness=5714.0, rocking_stiffness=3333.0,
-                                       sole_length=0.17, t_recover=5.0)
+        WalkingStabilizerParams.design(
+            com_height=0.6,
+            mass=31.0,
+            dt=0.005,
+            ankle_stiffness=5714.0,
+            rocking_stiffness=3333.0,
+            sole_length=0.17,
+            t_recover=5.0,
+        )
     with pytest.raises(ParameterError, match="k_zmp"):
         WalkingStabilizerParams(omega=4.0, k_zmp=-1.0)
 
@@ -237,6 +272,8 @@ def test_no_mujoco_import():
     import subprocess
     import sys
 
-    code = ("import sys, bipedlab.control.walking, bipedlab.sim.walking_controller;"
-            "raise SystemExit('mujoco' in sys.modules)")
+    code = (
+        "import sys, bipedlab.control.walking, bipedlab.sim.walking_controller;"
+        "raise SystemExit('mujoco' in sys.modules)"
+    )
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0

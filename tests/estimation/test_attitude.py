@@ -29,15 +29,19 @@ def _walk_imu(seed: int, duration: float = 20.0):
     yaw = 0.1 * t
     droll = math.radians(3) * ws * np.cos(ws * t)
     dpitch = math.radians(2) * wp * np.cos(wp * t)
-    acc = np.column_stack([0.2 * np.sin(2 * ws * t), 0.02 * ws**2 * np.sin(ws * t),
-                           0.3 * np.sin(4 * ws * t)])
+    acc = np.column_stack(
+        [0.2 * np.sin(2 * ws * t), 0.02 * ws**2 * np.sin(ws * t), 0.3 * np.sin(4 * ws * t)]
+    )
     gyro = np.empty((n, 3))
     accel = np.empty((n, 3))
     for k in range(n):
         R = rpy_to_matrix(roll[k], pitch[k], yaw[k])
         # world angular velocity of R = Rz(yaw) Ry(pitch) Rx(roll)
-        w_world = (np.array([0.0, 0.0, 0.1]) + rot_z(yaw[k]) @ np.array([0.0, dpitch[k], 0.0])
-                   + R @ np.array([droll[k], 0.0, 0.0]))
+        w_world = (
+            np.array([0.0, 0.0, 0.1])
+            + rot_z(yaw[k]) @ np.array([0.0, dpitch[k], 0.0])
+            + R @ np.array([droll[k], 0.0, 0.0])
+        )
         gyro[k] = R.T @ w_world + BIAS + rng.normal(0.0, 0.003, 3)
         accel[k] = R.T @ (acc[k] + [0.0, 0.0, 9.81]) + rng.normal(0.0, 0.05, 3)
     return t, np.column_stack([roll, pitch]), gyro, accel

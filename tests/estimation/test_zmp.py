@@ -31,8 +31,9 @@ def test_zmp_from_wrenches_recovers_the_centre_of_pressure() -> None:
         feet = []
         all_pts, all_f = [], []
         for y0 in (0.06, -0.06):
-            pts = np.column_stack([rng.uniform(-0.08, 0.1, 6), y0 + rng.uniform(-0.04, 0.04, 6),
-                                   np.zeros(6)])
+            pts = np.column_stack(
+                [rng.uniform(-0.08, 0.1, 6), y0 + rng.uniform(-0.04, 0.04, 6), np.zeros(6)]
+            )
             fz = rng.uniform(5, 60, 6)
             f = np.column_stack([rng.normal(0, 5, 6), rng.normal(0, 5, 6), fz])  # with friction
             sensor = np.array([0.01, y0, 0.093 - 0.02])  # ankle sensor 73 mm above the sole
@@ -45,15 +46,18 @@ def test_zmp_from_wrenches_recovers_the_centre_of_pressure() -> None:
             # exact algebra; 1e-12 m covers rounding of moments ~1 N m
             np.testing.assert_allclose(est.per_foot[k], cop, atol=1e-12)
         P, F = np.vstack(all_pts), np.vstack(all_f)
-        np.testing.assert_allclose(est.combined, (P[:, :2] * F[:, 2:]).sum(0) / F[:, 2].sum(),
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            est.combined, (P[:, :2] * F[:, 2:]).sum(0) / F[:, 2].sum(), atol=1e-12
+        )
     # an unloaded (swing) foot: NaN for it; the combined ZMP still weighs its 0.2 N exactly
-    est = zmp_from_wrenches([[0, 0, 0.2], [0, 0, 100]], [[0, 0, 0], [0, -5, 0]],
-                            [[0, 0.06, 0.07], [0, -0.06, 0.07]])
+    est = zmp_from_wrenches(
+        [[0, 0, 0.2], [0, 0, 100]], [[0, 0, 0], [0, -5, 0]], [[0, 0.06, 0.07], [0, -0.06, 0.07]]
+    )
     assert np.all(np.isnan(est.per_foot[0]))
     np.testing.assert_allclose(est.per_foot[1], [0.05, -0.06])
-    np.testing.assert_allclose(est.combined,
-                               [0.05 * 100 / 100.2, (0.06 * 0.2 - 0.06 * 100) / 100.2])
+    np.testing.assert_allclose(
+        est.combined, [0.05 * 100 / 100.2, (0.06 * 0.2 - 0.06 * 100) / 100.2]
+    )
 
 
 def test_zmp_on_ground_when_sensor_height_and_shear() -> None:
@@ -70,15 +74,16 @@ def test_zmp_on_ground_when_sensor_height_and_shear() -> None:
 
 def test_fsr_centre_of_pressure() -> None:
     corners = np.array([[0.03, 0.02], [-0.03, 0.02], [-0.03, -0.02], [0.03, -0.02]])
-    np.testing.assert_allclose(zmp_from_point_forces(corners, [10, 10, 10, 10]), [0, 0],
-                               atol=1e-15)
+    np.testing.assert_allclose(zmp_from_point_forces(corners, [10, 10, 10, 10]), [0, 0], atol=1e-15)
     np.testing.assert_allclose(zmp_from_point_forces(corners, [0, 0, 26, 0]), [-0.03, -0.02])
     # lever rule: 3:1 between the front and rear pairs
-    np.testing.assert_allclose(zmp_from_point_forces(corners, [15, 5, 5, 15]), [0.015, 0.0],
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        zmp_from_point_forces(corners, [15, 5, 5, 15]), [0.015, 0.0], atol=1e-15
+    )
     # negative noise readings are clipped; too little force -> NaN
-    np.testing.assert_allclose(zmp_from_point_forces(corners, [10, -1, 0, 10]), [0.03, 0.0],
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        zmp_from_point_forces(corners, [10, -1, 0, 10]), [0.03, 0.0], atol=1e-15
+    )
     assert np.all(np.isnan(zmp_from_point_forces(corners, [0.1, 0.1, 0.1, 0.1])))
     with pytest.raises(ParameterError, match="forces"):
         zmp_from_point_forces(corners, [1, 2, 3])

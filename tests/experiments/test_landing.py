@@ -140,8 +140,14 @@ def test_quick_run_writes_the_metrics_and_figures(quick):
     for c in ("none", "damping", "popc"):
         for k in METRIC_KEYS:
             assert k in metrics[c], (c, k)
-    for name in ("fig_force_none.png", "fig_energy_popc.png", "fig_dz_pc_popc.png",
-                 "fig_dz_d_damping.png", "fig_zmp.png", "fig_foot_height_none.png"):
+    for name in (
+        "fig_force_none.png",
+        "fig_energy_popc.png",
+        "fig_dz_pc_popc.png",
+        "fig_dz_d_damping.png",
+        "fig_zmp.png",
+        "fig_foot_height_none.png",
+    ):
         assert (out / name).stat().st_size > 1000
 
 
@@ -206,7 +212,7 @@ def test_offline_observer_equals_the_controllers_po(quick):
         if po[e.k0 - 1, e.foot] != 0.0:
             continue  # PO carried W over a bounce: not restarted at this touchdown
         w = landing_energy(force[:, e.foot], z_eff[:, e.foot], e.k0, e.k1)
-        seg = po[e.k0:e.k1 + 1, e.foot]
+        seg = po[e.k0 : e.k1 + 1, e.foot]
         reset = np.flatnonzero(seg == 0.0)
         n = len(seg) if reset.size == 0 else int(reset[0])
         # same sums of the same products: equal to rounding (1e-12 J)
@@ -221,8 +227,9 @@ def test_landing_trial_follows_the_task_contract():
     assert out["status"] == "ok" and not out["metrics"]["fell"]
     assert out["metrics"]["distance_m"] > 0.04
     assert set(METRIC_KEYS) <= set(out["metrics"])
-    assert all(isinstance(v, bool | int | float | str) or v is None
-               for v in out["metrics"].values())
+    assert all(
+        isinstance(v, bool | int | float | str) or v is None for v in out["metrics"].values()
+    )
     with pytest.raises(BipedlabError, match="params"):
         landing_trial({"controller": "popc", "ground_stiffness": 1e5}, 0)
 
@@ -232,15 +239,25 @@ def test_tuned_damping_task_is_damping_with_the_tuned_values():
     deterministic simulation) as ``damping`` given those values, so bit-equal metrics."""
     tuned = {"tuned_v_mps": 0.05, "tuned_omega_per_s": 4.0, "tuned_sigma_on": 0.8}
     a = landing_trial({"controller": "damping_tuned", "steps": 2, **tuned}, 5)
-    b = landing_trial({"controller": "damping", "steps": 2, "damping_v_mps": 0.05,
-                       "damping_omega_per_s": 4.0, "damping_sigma_on": 0.8}, 5)
+    b = landing_trial(
+        {
+            "controller": "damping",
+            "steps": 2,
+            "damping_v_mps": 0.05,
+            "damping_omega_per_s": 4.0,
+            "damping_sigma_on": 0.8,
+        },
+        5,
+    )
     assert a == b
     # and the tuned values are ignored by the other controllers (so a grid can cross them)
-    assert (landing_trial({"controller": "none", "steps": 2, **tuned}, 5)
-            == landing_trial({"controller": "none", "steps": 2}, 5))
+    assert landing_trial({"controller": "none", "steps": 2, **tuned}, 5) == landing_trial(
+        {"controller": "none", "steps": 2}, 5
+    )
     with pytest.raises(ParameterError, match="tuned_omega_per_s"):
-        landing_trial({"controller": "damping_tuned", "tuned_v_mps": 0.05,
-                       "tuned_sigma_on": 0.8}, 0)
+        landing_trial(
+            {"controller": "damping_tuned", "tuned_v_mps": 0.05, "tuned_sigma_on": 0.8}, 0
+        )
     with pytest.raises(ParameterError, match="controller"):
         landing_trial({"controller": "pid"}, 0)
 
@@ -266,8 +283,11 @@ def test_example_sweep_files_are_the_robustness_designs():
         path = EXAMPLES / m.example
         raw = tomllib.loads(path.read_text())
         fx = raw["fixed"]
-        tuned = {"v_mps": fx["tuned_v_mps"], "omega_per_s": fx["tuned_omega_per_s"],
-                 "sigma_on": fx["tuned_sigma_on"]}
+        tuned = {
+            "v_mps": fx["tuned_v_mps"],
+            "omega_per_s": fx["tuned_omega_per_s"],
+            "sigma_on": fx["tuned_sigma_on"],
+        }
         assert raw == map_config(m, tuned), path
         assert tuned["v_mps"] in TUNING_GRID["damping_v_mps"]
         assert tuned["omega_per_s"] in TUNING_GRID["damping_omega_per_s"]
@@ -290,7 +310,7 @@ def test_robustness_smoke_runs_on_the_sweep_engine(tmp_path):
     best = s["tuning"]["best"]
     assert best in s["tuning"]["grid"]
     assert best["not_ok"] == min(r["not_ok"] for r in s["tuning"]["grid"])
-    (name, m), = s["maps"].items()
+    ((name, m),) = s["maps"].items()
     assert m["sweep"]["tasks"] == 16 and m["sweep"]["remaining"] == 0  # 4 ctl x 2 x 2
     assert sum(c["errors"] for c in m["controllers"].values()) == 0
     df = load_results(tmp_path / "sweeps" / name)
@@ -301,8 +321,11 @@ def test_robustness_smoke_runs_on_the_sweep_engine(tmp_path):
     for cell in m["cells"]:
         assert 0.0 <= cell["success_rate"] <= 1.0 and cell["trials"] == 1
     # the uncontrolled stabilised walker walks two steps on flat ground at seed 000's speed
-    nominal = [c for c in m["cells"] if c["controller"] == "none"
-               and c["ground_error_m"] == 0.0 and c["speed_factor"] == 1.0]
+    nominal = [
+        c
+        for c in m["cells"]
+        if c["controller"] == "none" and c["ground_error_m"] == 0.0 and c["speed_factor"] == 1.0
+    ]
     assert nominal[0]["success_rate"] == 1.0
     assert (tmp_path / m["figure"]).stat().st_size > 10_000
     again = robustness(tmp_path, quick=True, workers=2)
@@ -319,4 +342,7 @@ def test_full_reproduction_runs(tmp_path):
     assert set(s["ours"]) == {"none", "damping", "popc"}
     assert "damping_tuned" in s and "disturbed" in s
     assert set(s["robustness"]["maps"]) == {
-        "landing_ground_speed", "landing_ground_legs", "landing_timing_noise"}
+        "landing_ground_speed",
+        "landing_ground_legs",
+        "landing_timing_noise",
+    }

@@ -21,9 +21,18 @@ from bipedlab.experiments._running_trial import TASK_METRICS, run_trial, running
 from bipedlab.experiments.running import GAINS, run, speed_config, speed_curve  # noqa: E402
 from bipedlab.patterns.running import RunningPatternParams  # noqa: E402
 
-KEYS = ("fell", "time_to_fall_s", "steps", "speed_mps", "flight_time_s_mean",
-        "max_pitch_error_deg", "max_roll_error_deg", "max_lip_error_m", "impact_peak_N",
-        "impact_peak_over_weight")
+KEYS = (
+    "fell",
+    "time_to_fall_s",
+    "steps",
+    "speed_mps",
+    "flight_time_s_mean",
+    "max_pitch_error_deg",
+    "max_roll_error_deg",
+    "max_lip_error_m",
+    "impact_peak_N",
+    "impact_peak_over_weight",
+)
 
 
 def test_quick_reproduction_writes_metrics(tmp_path):
@@ -122,8 +131,10 @@ def test_touchdown_event_holds_the_flight_until_contact():
     pat = build_pattern(RunningPatternParams.from_seed001(n_steps=3), robot)
     ctrl = RunningController(robot, pat, None, touchdown_event=True, max_hold_s=0.05)
     fl = np.flatnonzero(pat.phase == 3)  # FLIGHT code
-    first, last = int(fl[0]), int(fl[np.flatnonzero(np.diff(fl) > 1)[0]] if np.any(
-        np.diff(fl) > 1) else fl[-1])
+    first, last = (
+        int(fl[0]),
+        int(fl[np.flatnonzero(np.diff(fl) > 1)[0]] if np.any(np.diff(fl) > 1) else fl[-1]),
+    )
     td = last + 1
     land = int(np.flatnonzero(pat.contact[td])[0])
     thr = CONTACT_FRACTION * pat.params.mass * 9.81
@@ -133,7 +144,7 @@ def test_touchdown_event_holds_the_flight_until_contact():
     seen = [ctrl._clock(air) for _ in range(td - first + 10)]
     # plays the flight, then holds its last sample for 0.05 s / 5 ms = 10 ticks, then goes on
     assert seen[: td - first] == list(range(first, td))
-    assert seen[td - first: td - first + 10] == [last] * 10
+    assert seen[td - first : td - first + 10] == [last] * 10
     ctrl.k = first
     assert ctrl._clock(touch) == td  # early contact ends the flight
 
@@ -147,7 +158,13 @@ def test_speed_sweep_example_is_the_experiments_design():
     path = Path(__file__).resolve().parents[2] / "examples" / "running_speed.toml"
     a, b = load_sweep_config(path), parse_sweep_config(speed_config())
     assert (a.name, a.task, a.seed, a.repeats, a.fixed, a.design) == (
-        b.name, b.task, b.seed, b.repeats, b.fixed, b.design)
+        b.name,
+        b.task,
+        b.seed,
+        b.repeats,
+        b.fixed,
+        b.design,
+    )
 
 
 def test_running_trial_seed_handling_and_errors():
@@ -213,8 +230,9 @@ def test_online_regeneration_closed_loop_smoke():
     assert not res.metrics["fell"]
     n_td = sum(1 for td in pat.touchdowns if td[2])
     # one re-plan per landing after a flight: the offset becomes nonzero once per landing
-    starts = np.flatnonzero((np.abs(off).sum(axis=1) > 0)
-                            & (np.r_[0.0, np.abs(off[:-1]).sum(axis=1)] == 0))
+    starts = np.flatnonzero(
+        (np.abs(off).sum(axis=1) > 0) & (np.r_[0.0, np.abs(off[:-1]).sum(axis=1)] == 0)
+    )
     assert 1 <= len(starts) <= n_td
     # the clips act per axis: |d| <= |d0| h0 + |dv0| T h1 with 0 <= h0 <= 1, 0 <= h1 <= 16/81
     # on [0, 1], |d0| <= 0.05 m, |dv0| <= 0.5 m/s, T < 0.3 s: < 0.05 + 0.03 m

@@ -7,8 +7,10 @@ import sys
 
 
 def test_packages_do_not_import_mujoco() -> None:
-    code = ("import sys, bipedlab.kinematics, bipedlab.patterns, bipedlab.estimation, "
-            "bipedlab.control; "
-            "print('mujoco' in sys.modules)")
+    code = (
+        "import sys, bipedlab.kinematics, bipedlab.patterns, bipedlab.estimation, "
+        "bipedlab.control; "
+        "print('mujoco' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

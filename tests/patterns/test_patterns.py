@@ -65,9 +65,11 @@ def test_footholds_geometry_straight_and_turning() -> None:
     # consecutive footholds: the path advances step_length, the feet stay step_width apart
     for a, b in zip(h[2:-1], h[3:], strict=False):
         mid_a = np.array([a.x, a.y]) + (0.04 if a.side == "right" else -0.04) * np.array(
-            [-math.sin(a.yaw), math.cos(a.yaw)])
+            [-math.sin(a.yaw), math.cos(a.yaw)]
+        )
         mid_b = np.array([b.x, b.y]) + (0.04 if b.side == "right" else -0.04) * np.array(
-            [-math.sin(b.yaw), math.cos(b.yaw)])
+            [-math.sin(b.yaw), math.cos(b.yaw)]
+        )
         assert np.linalg.norm(mid_b - mid_a) == pytest.approx(0.05, abs=1e-12)
 
 
@@ -195,8 +197,11 @@ def test_planned_zmp_and_forces_are_consistent(gen) -> None:
         assert np.all(forces[s][~pat.support[s]] == 0.0)
     # planned ZMP inside the support polygon of the 6 x 4 cm soles (seed 000 Fig. 20)
     for i in range(0, len(pat), 5):
-        feet = [(pat.foot_pos[s][i], pat.foot_rotation(i, s)) for s in ("left", "right")
-                if pat.support[s][i]]
+        feet = [
+            (pat.foot_pos[s][i], pat.foot_rotation(i, s))
+            for s in ("left", "right")
+            if pat.support[s][i]
+        ]
         poly = support_polygon(feet, (0.06, 0.04))
         assert point_in_polygon(pat.zmp_ref[i], poly, margin=-1e-12)
     # double support mid-transfer: both feet carry load
@@ -207,15 +212,16 @@ def test_planned_zmp_and_forces_are_consistent(gen) -> None:
 
 @pytest.mark.parametrize(("plan", "z_c", "geom"), CASES, ids=IDS)
 def test_joint_angles_reproduce_the_foot_poses(plan, z_c, geom) -> None:
-    plan = FootstepPlan(plan.step_length, plan.step_width, plan.t_single, plan.t_double, 4,
-                        turn=0.1)
+    plan = FootstepPlan(
+        plan.step_length, plan.step_width, plan.t_single, plan.t_double, 4, turn=0.1
+    )
     pat = preview_pattern(plan, z_c, DT)
     q = pat.joint_angles(geom)
     assert q.shape == (len(pat), 12)
     for i in range(0, len(pat), 7):
         Rb = rpy_to_matrix(*pat.body_rpy[i])
         for j, s in enumerate(("left", "right")):
-            p, R = leg_fk(geom, q[i, 6 * j:6 * j + 6], s)
+            p, R = leg_fk(geom, q[i, 6 * j : 6 * j + 6], s)
             np.testing.assert_allclose(pat.body_pos[i] + Rb @ p, pat.foot_pos[s][i], atol=1e-9)
             np.testing.assert_allclose(Rb @ R, pat.foot_rotation(i, s), atol=1e-9)
     # knees bent forward throughout

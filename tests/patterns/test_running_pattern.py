@@ -45,13 +45,13 @@ def test_flight_is_ballistic(run_pat):
     assert len(runs) == 5
     assert all(e - s + 1 == 12 for s, e in runs)
     for s, e in runs:
-        z = p.com[s:e + 1, 2]
+        z = p.com[s : e + 1, 2]
         zdd = np.diff(z, 2) / p.dt**2
         # closed-form parabola: the second difference is exact up to rounding of z ~ 0.6 m,
         # 1e-16 * 0.6 / dt^2 ~ 3e-12 m/s^2; 1e-7 leaves room for the summation of terms
         assert np.max(np.abs(zdd + G)) < 1e-7
         # horizontal velocity constant in flight (no horizontal force): same tolerance class
-        assert np.ptp(p.com_vel[s:e + 1, :2], axis=0).max() < 1e-12
+        assert np.ptp(p.com_vel[s : e + 1, :2], axis=0).max() < 1e-12
     # flight phases have zero designed force and moment on both feet, exactly
     assert np.all(p.f_d[fl] == 0.0) and np.all(p.tau_d[fl] == 0.0)
     assert not p.contact[fl].any()
@@ -257,8 +257,9 @@ def test_momentum_compensated_pattern_keeps_centroidal_momentum_small():
     plain.solve_ik(robot.leg, mass_model=mm, momentum_iterations=0, iterations=5)
     comp = running_pattern(prm)
     comp.solve_ik(robot.leg, mass_model=mm, momentum_iterations=4, iterations=5)
-    com, _, ang, _ = whole_body_momentum(mm, robot.leg, comp.body_pos, comp.body_rpy, comp.q,
-                                         prm.dt)
+    com, _, ang, _ = whole_body_momentum(
+        mm, robot.leg, comp.body_pos, comp.body_rpy, comp.q, prm.dt
+    )
     assert np.abs(com - comp.com).max() < 1e-4
     l0 = np.abs(plain.extras["L"][:, :2]).max(axis=0)
     l1 = np.abs(ang[:, :2]).max(axis=0)
@@ -283,14 +284,14 @@ def test_regenerated_com_starts_at_the_measured_state_and_is_ballistic_in_flight
     np.testing.assert_allclose(r.com_vel[0], p.com_vel[i0] + dv0, rtol=0, atol=1e-12)
     # lift-off is the first flight sample after the support; the plan ends before the next
     # support
-    assert p.phase[r.lift_off] == FLIGHT and (p.phase[i0:r.lift_off] != FLIGHT).all()
+    assert p.phase[r.lift_off] == FLIGHT and (p.phase[i0 : r.lift_off] != FLIGHT).all()
     assert p.phase[r.end] == FLIGHT and p.phase[r.end + 1] != FLIGHT
     k = r.lift_off - i0
     # from lift-off the pattern again: the quintic offset and its two derivatives vanish at
     # s = 1 (1e-12 m, 1e-10 m/s, 1e-9 m/s^2: rounding of terms <= 0.02 m, / T, / T^2)
     np.testing.assert_allclose(r.offset[k:], 0.0, atol=1e-12)
-    np.testing.assert_allclose(r.com_vel[k:], p.com_vel[r.lift_off:r.end + 1], atol=1e-10)
-    np.testing.assert_allclose(r.com_acc[k:], p.com_acc[r.lift_off:r.end + 1], atol=1e-9)
+    np.testing.assert_allclose(r.com_vel[k:], p.com_vel[r.lift_off : r.end + 1], atol=1e-10)
+    np.testing.assert_allclose(r.com_acc[k:], p.com_acc[r.lift_off : r.end + 1], atol=1e-9)
     # ballistic flight: z'' = -g and x'' = y'' = 0 by second differences of the re-planned
     # samples (exact for the parabola; 1e-7 m/s^2 as the pattern's own flight test)
     fl = r.com[k:]
@@ -309,13 +310,21 @@ def test_regenerated_com_starts_at_the_measured_state_and_is_ballistic_in_flight
     big_t = k * p.dt
     jerk = (60 * np.abs(d0) + 36 * np.abs(dv0) * big_t) / big_t**3
     snap = (360 * np.abs(d0) + 192 * np.abs(dv0) * big_t) / big_t**4
-    off_v = r.com_vel - p.com_vel[i0:r.end + 1]
-    off_a = r.com_acc - p.com_acc[i0:r.end + 1]
+    off_v = r.com_vel - p.com_vel[i0 : r.end + 1]
+    off_a = r.com_acc - p.com_acc[i0 : r.end + 1]
     for ax in range(3):
-        np.testing.assert_allclose(np.gradient(r.offset[:k + 1, ax], p.dt)[1:-1],
-                                   off_v[1:k, ax], rtol=0, atol=p.dt**2 / 6 * jerk[ax])
-        np.testing.assert_allclose(np.gradient(off_v[:k + 1, ax], p.dt)[1:-1],
-                                   off_a[1:k, ax], rtol=0, atol=p.dt**2 / 6 * snap[ax])
+        np.testing.assert_allclose(
+            np.gradient(r.offset[: k + 1, ax], p.dt)[1:-1],
+            off_v[1:k, ax],
+            rtol=0,
+            atol=p.dt**2 / 6 * jerk[ax],
+        )
+        np.testing.assert_allclose(
+            np.gradient(off_v[: k + 1, ax], p.dt)[1:-1],
+            off_a[1:k, ax],
+            rtol=0,
+            atol=p.dt**2 / 6 * snap[ax],
+        )
 
 
 def test_regenerate_com_rejects_a_start_outside_a_support(run_pat):

@@ -76,20 +76,29 @@ def test_hrp2lr_matches_seed001_table1():
     assert masses["pelvis"] + masses["upper_structure"] == pytest.approx(6.8)
     lo, hi = _top(m, d)
     assert hi - lo == pytest.approx(1.27, abs=1e-9)
+
     # link lengths from the compiled joint positions (zero posture)
     def jpos(name):
         return d.xanchor[m.joint(name).id]
+
     hip_l, hip_r = jpos("left_hip_pitch"), jpos("right_hip_pitch")
     assert np.linalg.norm(hip_l - hip_r) == pytest.approx(0.120, abs=1e-12)
     assert np.linalg.norm(hip_l - jpos("left_knee_pitch")) == pytest.approx(0.300, abs=1e-12)
-    assert np.linalg.norm(jpos("left_knee_pitch") - jpos("left_ankle_pitch")) == \
-        pytest.approx(0.300, abs=1e-12)
+    assert np.linalg.norm(jpos("left_knee_pitch") - jpos("left_ankle_pitch")) == pytest.approx(
+        0.300, abs=1e-12
+    )
     ankle_to_sole = jpos("left_ankle_roll")[2] - d.site_xpos[m.site("left_sole").id][2]
     assert ankle_to_sole == pytest.approx(0.093, abs=1e-12)
     assert 2 * m.geom("left_sole_geom").size[0] == pytest.approx(0.170, abs=1e-12)
     # sensors: 6-axis F/T per foot, 3-axis accelerometer, 3 gyros
-    for s in ("left_ft_force", "left_ft_torque", "right_ft_force", "right_ft_torque",
-              "imu_accel", "imu_gyro"):
+    for s in (
+        "left_ft_force",
+        "left_ft_torque",
+        "right_ft_force",
+        "right_ft_torque",
+        "imu_accel",
+        "imu_gyro",
+    ):
         assert m.sensor(s).dim[0] == 3
 
 
@@ -109,7 +118,7 @@ def test_mjcf_follows_kinematics_conventions(name):
         Rb = d.xmat[m.body("base").id].reshape(3, 3)
         pb = d.xpos[m.body("base").id]
         for j, side in enumerate(LEG_ORDER):
-            p, R = leg_fk(desc.leg, q[6 * j:6 * j + 6], side)
+            p, R = leg_fk(desc.leg, q[6 * j : 6 * j + 6], side)
             site = m.site(f"{side}_sole").id
             np.testing.assert_allclose(Rb.T @ (d.site_xpos[site] - pb), p, atol=1e-12)
             np.testing.assert_allclose(Rb.T @ d.site_xmat[site].reshape(3, 3), R, atol=1e-12)
@@ -134,9 +143,11 @@ def test_numpy_com_equals_mujoco_com(name):
 
 
 def test_descriptions_and_controller_do_not_import_mujoco():
-    code = ("import sys, bipedlab.robots, bipedlab.sim.walking_controller, bipedlab.robots as r;"
-            "r.build_mjcf(r.get_robot('hrp2lr'));"
-            "print('mujoco' in sys.modules)")
+    code = (
+        "import sys, bipedlab.robots, bipedlab.sim.walking_controller, bipedlab.robots as r;"
+        "r.build_mjcf(r.get_robot('hrp2lr'));"
+        "print('mujoco' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 

@@ -100,8 +100,15 @@ def test_cli_robots_json(capsys):
 def test_cli_walk_json(capsys):
     assert main(["walk", "--robot", "hansaram7", "--steps", "1", "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
-    assert {"robot", "steps_planned", "steps_done", "fell", "distance_m", "zmp_inside_ratio",
-            "realtime_factor"} <= set(s)
+    assert {
+        "robot",
+        "steps_planned",
+        "steps_done",
+        "fell",
+        "distance_m",
+        "zmp_inside_ratio",
+        "realtime_factor",
+    } <= set(s)
     assert s["steps_planned"] == 1 and s["fell"] is False
 
 
@@ -113,10 +120,12 @@ def test_cli_unknown_robot_is_one_line_exit_2(capsys):
 
 def test_video_without_gl_backend_says_why(tmp_path):
     # an invalid backend name makes every renderer fail: the run must complete anyway
-    code = ("import os; os.environ['MUJOCO_GL']='osmesa';"
-            "from bipedlab.cli import main;"
-            f"raise SystemExit(main(['walk','--robot','hansaram7','--steps','1','--video',"
-            f"'--out',{str(tmp_path)!r}]))")
+    code = (
+        "import os; os.environ['MUJOCO_GL']='osmesa';"
+        "from bipedlab.cli import main;"
+        f"raise SystemExit(main(['walk','--robot','hansaram7','--steps','1','--video',"
+        f"'--out',{str(tmp_path)!r}]))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0
     if (tmp_path / "walk.mp4").exists():

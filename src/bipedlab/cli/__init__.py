@@ -55,7 +55,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bipedlab: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:  # e.g. --out names an existing file, a read-only folder, a full disk
-        print(f"bipedlab: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+        print(
+            f"bipedlab: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
+            file=sys.stderr,
+        )
         return 2
     except KeyboardInterrupt:
         print("bipedlab: interrupted", file=sys.stderr)

@@ -21,6 +21,8 @@ def _run(args: argparse.Namespace) -> int:
         print(json.dumps(rows))
         return 0
     for r in rows:
-        print(f"{r['name']:<10} {r['mass_kg']:6.2f} kg  {r['height_m']:5.3f} m  {r['dof']} DOF  "
-              f"sensors: {', '.join(r['sensors'])}")
+        print(
+            f"{r['name']:<10} {r['mass_kg']:6.2f} kg  {r['height_m']:5.3f} m  {r['dof']} DOF  "
+            f"sensors: {', '.join(r['sensors'])}"
+        )
     return 0

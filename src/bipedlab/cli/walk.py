@@ -11,8 +11,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("walk", help="walk a robot on flat ground in MuJoCo (closed loop)")
     p.add_argument("--robot", required=True, help="robot name (see `bipedlab robots`)")
     p.add_argument("--steps", type=int, default=20, help="number of steps (default 20)")
-    p.add_argument("--pattern", choices=("lipm", "preview"), default="preview",
-                   help="CoM pattern generator (default preview)")
+    p.add_argument(
+        "--pattern",
+        choices=("lipm", "preview"),
+        default="preview",
+        help="CoM pattern generator (default preview)",
+    )
     p.add_argument("--out", default=None, help="folder for log.parquet, plots and video")
     p.add_argument("--video", action="store_true", help="render walk.mp4 into --out")
     p.add_argument("--no-noise", action="store_true", help="turn sensor noise off")
@@ -26,16 +30,24 @@ def _run(args: argparse.Namespace) -> int:
     from bipedlab.sim import SimOptions, walk
 
     opts = SimOptions(noise=not args.no_noise, seed=args.seed, servo_delay_s=args.servo_delay)
-    res = walk(args.robot, steps=args.steps, pattern=args.pattern, out_dir=args.out,
-               video=args.video, options=opts)
+    res = walk(
+        args.robot,
+        steps=args.steps,
+        pattern=args.pattern,
+        out_dir=args.out,
+        video=args.video,
+        options=opts,
+    )
     s = res.summary()
     if args.json:
         print(json.dumps(s))
     else:
         state = "FELL" if res.fell else "ok"
-        print(f"{s['robot']}: {state}, {s['steps_done']}/{s['steps_planned']} steps, "
-              f"{s['distance_m']:.3f} m, ZMP inside {100 * s['zmp_inside_ratio']:.1f} %, "
-              f"{s['realtime_factor']:.1f}x real time")
+        print(
+            f"{s['robot']}: {state}, {s['steps_done']}/{s['steps_planned']} steps, "
+            f"{s['distance_m']:.3f} m, ZMP inside {100 * s['zmp_inside_ratio']:.1f} %, "
+            f"{s['realtime_factor']:.1f}x real time"
+        )
         if s["log"]:
             print(f"log: {s['log']}")
         if s["video"]:

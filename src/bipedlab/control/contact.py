@@ -61,16 +61,21 @@ class ContactPhaseParams:
         check_range("liftoff_N", self.liftoff_N, 0.0, unit="N")
         check_range("touchdown_N", self.touchdown_N, self.liftoff_N, lo_open=True, unit="N")
         if self.support_N < self.touchdown_N:
-            raise ParameterError("support_N", f">= touchdown_N = {self.touchdown_N:g} N",
-                                 self.support_N)
+            raise ParameterError(
+                "support_N", f">= touchdown_N = {self.touchdown_N:g} N", self.support_N
+            )
         check_range("support_N", self.support_N, unit="N")
-        check_range("settle_rate_N_per_s", self.settle_rate_N_per_s, 0.0, lo_open=True,
-                    unit="N/s")
+        check_range("settle_rate_N_per_s", self.settle_rate_N_per_s, 0.0, lo_open=True, unit="N/s")
         check_range("max_contact_s", self.max_contact_s, 0.0, lo_open=True, unit="s")
 
     @classmethod
-    def for_weight(cls, mass_kg: float, dt: float, *, filter_time_constant_s: float = 0.01,
-                   ) -> ContactPhaseParams:
+    def for_weight(
+        cls,
+        mass_kg: float,
+        dt: float,
+        *,
+        filter_time_constant_s: float = 0.01,
+    ) -> ContactPhaseParams:
         """Thresholds as fractions of the robot weight m g (seed 000 gives none; docs/control.md).
 
         touchdown 5 %, liftoff 2 %, support 40 % of m g; settled when |df/dt| <= 2 m g per s;
@@ -78,8 +83,14 @@ class ContactPhaseParams:
         """
         m = check_range("mass_kg", mass_kg, 0.0, lo_open=True, unit="kg")
         w = m * G
-        return cls(dt=dt, filter_time_constant_s=filter_time_constant_s, touchdown_N=0.05 * w,
-                   liftoff_N=0.02 * w, support_N=0.4 * w, settle_rate_N_per_s=2.0 * w)
+        return cls(
+            dt=dt,
+            filter_time_constant_s=filter_time_constant_s,
+            touchdown_N=0.05 * w,
+            liftoff_N=0.02 * w,
+            support_N=0.4 * w,
+            settle_rate_N_per_s=2.0 * w,
+        )
 
 
 class ContactPhaseDetector:

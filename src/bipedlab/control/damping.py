@@ -91,8 +91,9 @@ class DampingLandingParams:
         of the weight m g of HanSaRam-VII (5.3 kg), i.e. 10.4 N to 20.8 N (docs/control.md).
         """
         m = check_range("mass_kg", mass_kg, 0.0, lo_open=True, unit="kg")
-        return cls(dt=dt, v_mps=0.15, omega_per_s=32.0, sigma_off_N=0.2 * m * G,
-                   sigma_on_N=0.4 * m * G)
+        return cls(
+            dt=dt, v_mps=0.15, omega_per_s=32.0, sigma_off_N=0.2 * m * G, sigma_on_N=0.4 * m * G
+        )
 
 
 class DampingLandingController:
@@ -115,8 +116,9 @@ class DampingLandingController:
         self.dz = 0.0
         self.sigma = 0.0
 
-    def step(self, force_N: float, z_plan_next_m: float = 0.0, *,
-             in_contact: bool | None = None) -> float:
+    def step(
+        self, force_N: float, z_plan_next_m: float = 0.0, *, in_contact: bool | None = None
+    ) -> float:
         """One tick; returns the modified desired foot height z_plan_next + dz_d(k+1) [m].
 
         Args:
@@ -145,8 +147,9 @@ class NoLandingControl:
         """Nothing to reset (kept for the common interface)."""
         self.dz = 0.0
 
-    def step(self, force_N: float, z_plan_next_m: float = 0.0, *,
-             in_contact: bool | None = None) -> float:
+    def step(
+        self, force_N: float, z_plan_next_m: float = 0.0, *, in_contact: bool | None = None
+    ) -> float:
         """Returns ``z_plan_next_m`` unchanged [m]."""
         check_range("force_N", force_N, unit="N")
         return check_range("z_plan_next_m", z_plan_next_m, unit="m")

@@ -47,8 +47,14 @@ class Distribution:
     gamma: float
 
 
-def distribute_torque(phase: RunPhase, tau_bar: np.ndarray, f_d: np.ndarray, w: float, *,
-                      min_total_force_N: float = 1.0) -> Distribution:
+def distribute_torque(
+    phase: RunPhase,
+    tau_bar: np.ndarray,
+    f_d: np.ndarray,
+    w: float,
+    *,
+    min_total_force_N: float = 1.0,
+) -> Distribution:
     """Eqs. (36)-(45).
 
     Args:

@@ -38,8 +38,9 @@ class FootTorqueControl:
                 c.reset()
         self.angles = np.zeros((2, 2))
 
-    def step(self, tau: np.ndarray, tau_s: np.ndarray, r_feet_d: np.ndarray,
-             in_contact: np.ndarray) -> np.ndarray:
+    def step(
+        self, tau: np.ndarray, tau_s: np.ndarray, r_feet_d: np.ndarray, in_contact: np.ndarray
+    ) -> np.ndarray:
         """One tick.
 
         Args:

@@ -60,20 +60,25 @@ class LIPParams:
         for name in ("k_x", "k_y"):
             v = check_range(name, getattr(self, name), unit="N m/m")
             if not v > m * gg:
-                raise ParameterError(name, f"> M g = {m * gg:g} N m/m (unstable LIP otherwise)",
-                                     v)
+                raise ParameterError(name, f"> M g = {m * gg:g} N m/m (unstable LIP otherwise)", v)
         check_range("d_x", self.d_x, 0.0, lo_open=True, unit="N m s/m")
         check_range("d_y", self.d_y, 0.0, lo_open=True, unit="N m s/m")
         check_range("rate_filter_s", self.rate_filter_s, 0.0, unit="s")
 
     @classmethod
-    def designed(cls, dt: float, *, mass_kg: float, com_height_m: float,
-                 natural_frequency_hz: float = 1.5, damping_ratio: float = 1.0,
-                 g: float = G) -> LIPParams:
+    def designed(
+        cls,
+        dt: float,
+        *,
+        mass_kg: float,
+        com_height_m: float,
+        natural_frequency_hz: float = 1.5,
+        damping_ratio: float = 1.0,
+        g: float = G,
+    ) -> LIPParams:
         """Gains placing the closed-loop poles of eqs. (19)+(21) at ``w_n``, ``zeta``
         (seed 001 gives no values): k = M z_c (w_n^2 + g/z_c), d = 2 zeta w_n M z_c."""
-        fn = check_range("natural_frequency_hz", natural_frequency_hz, 0.0, lo_open=True,
-                         unit="Hz")
+        fn = check_range("natural_frequency_hz", natural_frequency_hz, 0.0, lo_open=True, unit="Hz")
         z = check_range("damping_ratio", damping_ratio, 0.0, lo_open=True)
         zc = check_range("com_height_m", com_height_m, 0.0, lo_open=True, unit="m")
         m = check_range("mass_kg", mass_kg, 0.0, lo_open=True, unit="kg")
@@ -102,8 +107,9 @@ class LIPStabilizer:
         self.error = np.zeros(3)
         self.error_rate = np.zeros(3)
 
-    def step(self, p_feet: np.ndarray, p_feet_d: np.ndarray,
-             p_b_in: np.ndarray | None = None) -> np.ndarray:
+    def step(
+        self, p_feet: np.ndarray, p_feet_d: np.ndarray, p_b_in: np.ndarray | None = None
+    ) -> np.ndarray:
         """One tick.
 
         Args:

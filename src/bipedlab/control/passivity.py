@@ -364,4 +364,3 @@ class PassivityObserverController:
         if abs(en) <= p.recovery_tol_m and abs(en - e) <= p.recovery_tol_m:
             return 0.0
         return en
-

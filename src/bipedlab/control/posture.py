@@ -45,23 +45,35 @@ class BodyPostureParams:
         check_range("dt", self.dt, 0.0, lo_open=True, unit="s")
         check_range("k_B", self.k_B, 0.0, lo_open=True, unit="1/s^2")
         check_range("d_B", self.d_B, 0.0, lo_open=True, unit="1/s")
-        check_range("max_angle_rad", self.max_angle_rad, 0.0, math.pi / 2, lo_open=True,
-                    hi_open=True, unit="rad")
+        check_range(
+            "max_angle_rad",
+            self.max_angle_rad,
+            0.0,
+            math.pi / 2,
+            lo_open=True,
+            hi_open=True,
+            unit="rad",
+        )
 
     @classmethod
-    def designed(cls, dt: float, *, natural_frequency_hz: float = 2.0,
-                 damping_ratio: float = 1.0) -> BodyPostureParams:
+    def designed(
+        cls, dt: float, *, natural_frequency_hz: float = 2.0, damping_ratio: float = 1.0
+    ) -> BodyPostureParams:
         """Gains for the loop ``s^2 + d_B s + k_B`` with the given natural frequency and damping
         (seed 001 gives no values; docs/control.md): k_B = w_n^2, d_B = 2 zeta w_n."""
-        fn = check_range("natural_frequency_hz", natural_frequency_hz, 0.0, lo_open=True,
-                         unit="Hz")
+        fn = check_range("natural_frequency_hz", natural_frequency_hz, 0.0, lo_open=True, unit="Hz")
         z = check_range("damping_ratio", damping_ratio, 0.0, lo_open=True)
         wn = 2.0 * math.pi * fn
         return cls(dt=dt, k_B=wn * wn, d_B=2.0 * z * wn)
 
 
-def body_pose(r_b_d: np.ndarray, c_bar: np.ndarray, dphi: float, dtheta: float,
-              p_b_in: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def body_pose(
+    r_b_d: np.ndarray,
+    c_bar: np.ndarray,
+    dphi: float,
+    dtheta: float,
+    p_b_in: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Eqs. (14)-(16): (p_B^s, R_B^s) from R_B^d, the body CoM c in the base frame and the
     additional rotation; ``p_B^in`` defaults to the origin (seed 001 section III-B)."""
     rd = np.asarray(r_b_d, dtype=float)
@@ -88,8 +100,9 @@ class BodyPostureController:
         self.rates = np.zeros(2)  # their rates [rad/s]
         self.accel = np.zeros(2)
 
-    def step(self, rp: np.ndarray, rp_d: np.ndarray, gyro: np.ndarray,
-             gyro_d: np.ndarray) -> np.ndarray:
+    def step(
+        self, rp: np.ndarray, rp_d: np.ndarray, gyro: np.ndarray, gyro_d: np.ndarray
+    ) -> np.ndarray:
         """One tick.
 
         Args:
@@ -103,7 +116,8 @@ class BodyPostureController:
         """
         p = self.params
         acc = p.k_B * (np.asarray(rp_d, float) - np.asarray(rp, float)) + p.d_B * (
-            np.asarray(gyro_d, float) - np.asarray(gyro, float))
+            np.asarray(gyro_d, float) - np.asarray(gyro, float)
+        )
         self.accel = acc
         self.rates = self.rates + p.dt * acc
         new = self.angles + p.dt * self.rates

@@ -160,15 +160,17 @@ class RunningStabilizer:
             :class:`PoPcFeet`); ``None`` uses :class:`ImpactAbsorber`.
     """
 
-    def __init__(self, params: RunningStabilizerParams,
-                 landing: FootLandingController | None = None) -> None:
+    def __init__(
+        self, params: RunningStabilizerParams, landing: FootLandingController | None = None
+    ) -> None:
         self.params = params
         self.posture = BodyPostureController(params.posture)
         self.lip = LIPStabilizer(params.lip)
         self.foot_torque = FootTorqueControl(params.foot_torque)
         self.force_difference = VerticalForceDifferenceControl(params.force_difference)
         self.landing: FootLandingController = (
-            ImpactAbsorber(params.impact) if landing is None else landing)
+            ImpactAbsorber(params.impact) if landing is None else landing
+        )
         self.reset()
 
     def reset(self) -> None:
@@ -206,13 +208,29 @@ class RunningStabilizer:
             r_feet = np.asarray(x.r_feet_d, float).copy()
         # Vertical: impact absorber (32) or landing hook, force difference (33)-(35).
         dz_a = self.landing.step_feet(f[:, 2], pfd[:, 2]) if p.impact_on else np.zeros(2)
-        dz_b = (self.force_difference.step(f[0, 2], f[1, 2], dist.df_z_s,
-                                           both_in_contact=bool(contact.all()))
-                if p.force_difference_on else 0.0)
+        dz_b = (
+            self.force_difference.step(
+                f[0, 2], f[1, 2], dist.df_z_s, both_in_contact=bool(contact.all())
+            )
+            if p.force_difference_on
+            else 0.0
+        )
         p_feet = pfd.copy()
         p_feet[:, 2] = foot_elevation(pfd[:, 2], dz_a, dz_b)
         tau_m = np.asarray(x.tau, float)
         limits = tuple(check_contact_limits(f[i], tau_m[i], p.sole) for i in range(2))
-        return RunningOutputs(p_body, r_body, p_feet, r_feet, ang, self.lip.error.copy(),
-                              tau_bar, tau_s, dist.df_z_s, dist.gamma, np.asarray(dz_a, float),
-                              float(dz_b), limits)  # type: ignore[arg-type]
+        return RunningOutputs(
+            p_body,
+            r_body,
+            p_feet,
+            r_feet,
+            ang,
+            self.lip.error.copy(),
+            tau_bar,
+            tau_s,
+            dist.df_z_s,
+            dist.gamma,
+            np.asarray(dz_a, float),
+            float(dz_b),
+            limits,
+        )  # type: ignore[arg-type]

@@ -68,8 +68,9 @@ class TwoDofParams:
             raise ParameterError("plant_gain", "a nonzero finite number", self.plant_gain)
         check_range("ref_time_constant_s", self.ref_time_constant_s, 0.0, lo_open=True, unit="s")
         check_range("q_time_constant_s", self.q_time_constant_s, 0.0, lo_open=True, unit="s")
-        check_range("release_time_constant_s", self.release_time_constant_s, 0.0, lo_open=True,
-                    unit="s")
+        check_range(
+            "release_time_constant_s", self.release_time_constant_s, 0.0, lo_open=True, unit="s"
+        )
         if self.output_limit is not None:
             check_range("output_limit", self.output_limit, 0.0, lo_open=True)
 

@@ -68,8 +68,7 @@ __all__ = [
 _G = 9.81
 
 
-def rocking_mode_zmp_gain(omega: float, omega_rock: float, zeta: float, k_dcm: float
-                          ) -> float:
+def rocking_mode_zmp_gain(omega: float, omega_rock: float, zeta: float, k_dcm: float) -> float:
     """ZMP-to-body-shift gain ``k_zmp`` [1/s] that damps a rocking mode to ratio ``zeta``.
 
     A robot on stiff position servos rocks on its compliance (servos, bushings) as a
@@ -139,10 +138,21 @@ class WalkingStabilizerParams:
         check_range("dt", self.dt, 0.0, 0.1, lo_open=True, unit="s")
 
     @classmethod
-    def design(cls, *, com_height: float, mass: float, dt: float, ankle_stiffness: float,
-               rocking_stiffness: float, sole_length: float, zeta_rock: float = 0.3,
-               t_torque: float = 0.05, t_recover: float = 0.2,
-               k_dcm: float | None = None, t_bias: float | None = None) -> WalkingStabilizerParams:
+    def design(
+        cls,
+        *,
+        com_height: float,
+        mass: float,
+        dt: float,
+        ankle_stiffness: float,
+        rocking_stiffness: float,
+        sole_length: float,
+        zeta_rock: float = 0.3,
+        t_torque: float = 0.05,
+        t_recover: float = 0.2,
+        k_dcm: float | None = None,
+        t_bias: float | None = None,
+    ) -> WalkingStabilizerParams:
         """Gains derived from the robot (Kajita et al. 2010's structure; this module's docstring).
 
         * ``omega = sqrt(g / com_height)``.
@@ -180,8 +190,9 @@ class WalkingStabilizerParams:
         m = check_range("mass", mass, 0.0, lo_open=True, unit="kg")
         h = check_range("dt", dt, 0.0, 0.1, lo_open=True, unit="s")
         kc = check_range("ankle_stiffness", ankle_stiffness, 0.0, lo_open=True, unit="N m/rad")
-        kr = check_range("rocking_stiffness", rocking_stiffness, m * _G * zc, lo_open=True,
-                         unit="N m/rad")
+        kr = check_range(
+            "rocking_stiffness", rocking_stiffness, m * _G * zc, lo_open=True, unit="N m/rad"
+        )
         length = check_range("sole_length", sole_length, 0.0, lo_open=True, unit="m")
         check_range("t_torque", t_torque, 2.0 * h, lo_open=True, unit="s")
         omega = math.sqrt(_G / zc)
@@ -189,10 +200,17 @@ class WalkingStabilizerParams:
         d = kc * t_torque
         check_range("t_recover", t_recover, 0.0, d / (m * _G * zc), lo_open=True, unit="s")
         kd = omega if k_dcm is None else check_range("k_dcm", k_dcm, 0.0, unit="1/s")
-        return cls(omega=omega, k_zmp=rocking_mode_zmp_gain(omega, w_rock, zeta_rock, kd),
-                   k_dcm=kd, t_bias=8.0 / omega if t_bias is None else t_bias,
-                   max_shift=0.25 * length,
-                   foot_damping=d, t_recover=t_recover, max_foot_rotation=0.1, dt=h)
+        return cls(
+            omega=omega,
+            k_zmp=rocking_mode_zmp_gain(omega, w_rock, zeta_rock, kd),
+            k_dcm=kd,
+            t_bias=8.0 / omega if t_bias is None else t_bias,
+            max_shift=0.25 * length,
+            foot_damping=d,
+            t_recover=t_recover,
+            max_foot_rotation=0.1,
+            dt=h,
+        )
 
 
 class ZmpDcmFeedback:
@@ -229,8 +247,7 @@ class ZmpDcmFeedback:
         if p.k_zmp > 0.0 and np.all(np.isfinite(zm)):
             e = zm - zr
             if p.t_bias > 0.0:
-                self.bias = self.bias + (p.dt / max(p.t_bias, p.dt)) * (e - self.shift
-                                                                        - self.bias)
+                self.bias = self.bias + (p.dt / max(p.t_bias, p.dt)) * (e - self.shift - self.bias)
             self.rate = self._gain * (e - self._a * (self.shift + self.bias))
             self.shift = np.clip(self.shift + p.dt * self.rate, -p.max_shift, p.max_shift)
         else:
@@ -255,8 +272,9 @@ class FootDamping:
         """Rotations to zero."""
         self.rotation = np.zeros((2, 2))
 
-    def step(self, torque_meas: np.ndarray, torque_des: np.ndarray, active: np.ndarray
-             ) -> np.ndarray:
+    def step(
+        self, torque_meas: np.ndarray, torque_des: np.ndarray, active: np.ndarray
+    ) -> np.ndarray:
         """One tick.
 
         Args:
@@ -313,8 +331,13 @@ class WalkingStabilizer:
     asked to stay at its own sole point (the force split between the feet places the ZMP).
     """
 
-    def __init__(self, params: WalkingStabilizerParams, *, cop_limit: tuple[float, float]
-                 = (np.inf, np.inf), min_force: float = 1.0) -> None:
+    def __init__(
+        self,
+        params: WalkingStabilizerParams,
+        *,
+        cop_limit: tuple[float, float] = (np.inf, np.inf),
+        min_force: float = 1.0,
+    ) -> None:
         self.params = params
         self.body = ZmpDcmFeedback(params)
         self.feet = FootDamping(params)
@@ -327,24 +350,38 @@ class WalkingStabilizer:
         self.body.reset()
         self.feet.reset()
 
-    def desired_torques(self, zmp_des: np.ndarray, fz: np.ndarray, foot_pos: np.ndarray,
-                        foot_rot: np.ndarray, support: np.ndarray) -> np.ndarray:
+    def desired_torques(
+        self,
+        zmp_des: np.ndarray,
+        fz: np.ndarray,
+        foot_pos: np.ndarray,
+        foot_rot: np.ndarray,
+        support: np.ndarray,
+    ) -> np.ndarray:
         """Desired foot torques (2, 2) [N m] about the sole points (see the class docstring)."""
         tau = np.zeros((2, 2))
         if int(np.count_nonzero(support)) != 1 or not np.all(np.isfinite(zmp_des)):
             return tau
         j = int(np.flatnonzero(support)[0])
-        d = foot_rot[j].T @ np.array([zmp_des[0] - foot_pos[j, 0],
-                                      zmp_des[1] - foot_pos[j, 1], 0.0])
+        d = foot_rot[j].T @ np.array(
+            [zmp_des[0] - foot_pos[j, 0], zmp_des[1] - foot_pos[j, 1], 0.0]
+        )
         dx = min(max(d[0], -self.cop_limit[0]), self.cop_limit[0])
         dy = min(max(d[1], -self.cop_limit[1]), self.cop_limit[1])
         tau[j, 0] = dy * fz[j]
         tau[j, 1] = -dx * fz[j]
         return tau
 
-    def step(self, zmp_meas: np.ndarray, zmp_ref: np.ndarray, foot_torque: np.ndarray,
-             fz: np.ndarray, foot_pos: np.ndarray, foot_rot: np.ndarray, support: np.ndarray
-             ) -> WalkingCorrection:
+    def step(
+        self,
+        zmp_meas: np.ndarray,
+        zmp_ref: np.ndarray,
+        foot_torque: np.ndarray,
+        fz: np.ndarray,
+        foot_pos: np.ndarray,
+        foot_rot: np.ndarray,
+        support: np.ndarray,
+    ) -> WalkingCorrection:
         """One control tick (arguments as in the class docstring; arrays left foot first)."""
         shift = self.body.step(zmp_meas, zmp_ref)
         zd = self.body.zmp_desired

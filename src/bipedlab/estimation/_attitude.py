@@ -46,11 +46,13 @@ class AttitudeKalmanParams:
     def __post_init__(self) -> None:
         check_range("gyro_noise", self.gyro_noise, 0.0, 10.0, lo_open=True, unit="rad/s/sqrt(Hz)")
         check_range("gyro_bias_walk", self.gyro_bias_walk, 0.0, 1.0, unit="rad/s/sqrt(s)")
-        check_range("accel_angle_noise", self.accel_angle_noise, 0.0, 10.0, lo_open=True,
-                    unit="rad")
+        check_range(
+            "accel_angle_noise", self.accel_angle_noise, 0.0, 10.0, lo_open=True, unit="rad"
+        )
         check_range("accel_gate", self.accel_gate, 0.0, 100.0, lo_open=True, unit="m/s^2")
-        check_range("initial_angle_std", self.initial_angle_std, 0.0, 10.0, lo_open=True,
-                    unit="rad")
+        check_range(
+            "initial_angle_std", self.initial_angle_std, 0.0, 10.0, lo_open=True, unit="rad"
+        )
         check_range("initial_bias_std", self.initial_bias_std, 0.0, 10.0, unit="rad/s")
         check_range("g", self.g, 0.0, 100.0, lo_open=True, unit="m/s^2")
         if not isinstance(self.estimate_bias, bool):
@@ -95,8 +97,9 @@ class AttitudeKalman:
         self.params = params or AttitudeKalmanParams()
         self.reset()
 
-    def reset(self, roll: float | None = None, pitch: float | None = None,
-              gyro_bias: Any = None) -> None:
+    def reset(
+        self, roll: float | None = None, pitch: float | None = None, gyro_bias: Any = None
+    ) -> None:
         """Forget the state. Unset angles are taken from the first accelerometer reading.
 
         Args:
@@ -111,8 +114,9 @@ class AttitudeKalman:
         if gyro_bias is not None:
             self._x[2:] = _vec3(gyro_bias, "gyro_bias")
         nb = 3 if p.estimate_bias else 0
-        self._P = np.diag([p.initial_angle_std**2] * 2 + [p.initial_bias_std**2] * nb
-                          + [0.0] * (3 - nb))
+        self._P = np.diag(
+            [p.initial_angle_std**2] * 2 + [p.initial_bias_std**2] * nb + [0.0] * (3 - nb)
+        )
 
     @property
     def roll(self) -> float:

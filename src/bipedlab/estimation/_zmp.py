@@ -80,8 +80,7 @@ def zmp_from_wrenches(
     safe = np.where(ok, fz, 1.0)
     per = np.where(ok[:, None], np.column_stack([mx / safe, my / safe]), np.nan)
     total = float(fz.sum())
-    comb = (np.array([mx.sum() / total, my.sum() / total]) if total >= min_fz
-            else np.full(2, np.nan))
+    comb = np.array([mx.sum() / total, my.sum() / total]) if total >= min_fz else np.full(2, np.nan)
     return ZmpEstimate(per_foot=per, fz=fz, combined=comb)
 
 

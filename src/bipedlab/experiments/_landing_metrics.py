@@ -72,10 +72,10 @@ class MetricOptions:
     def __post_init__(self) -> None:
         check_range("dt", self.dt, 0.0, lo_open=True, unit="s")
         check_range("peak_window_s", self.peak_window_s, 0.0, lo_open=True, unit="s")
-        check_range("double_contact_window_s", self.double_contact_window_s, 0.0, lo_open=True,
-                    unit="s")
-        check_range("contact_threshold_N", self.contact_threshold_N, 0.0, lo_open=True,
-                    unit="N")
+        check_range(
+            "double_contact_window_s", self.double_contact_window_s, 0.0, lo_open=True, unit="s"
+        )
+        check_range("contact_threshold_N", self.contact_threshold_N, 0.0, lo_open=True, unit="N")
         check_range("min_swing_s", self.min_swing_s, 0.0, lo_open=True, unit="s")
         check_range("energy_tol_J", self.energy_tol_J, 0.0, unit="J")
 
@@ -137,8 +137,14 @@ def landing_energy(force: np.ndarray, z_target: np.ndarray, k0: int, k1: int) ->
     return np.cumsum(f[k] * dz)
 
 
-def landing_events(force: np.ndarray, phase: np.ndarray, z_target: np.ndarray,
-                   opts: MetricOptions, *, start: int = 0) -> list[LandingEvent]:
+def landing_events(
+    force: np.ndarray,
+    phase: np.ndarray,
+    z_target: np.ndarray,
+    opts: MetricOptions,
+    *,
+    start: int = 0,
+) -> list[LandingEvent]:
     """All landings of both feet whose touchdown sample is ``>= start``.
 
     Args:
@@ -164,11 +170,10 @@ def landing_events(force: np.ndarray, phase: np.ndarray, z_target: np.ndarray,
                 continue
             rest = np.flatnonzero(p[k0:] != CONTACT)
             k1 = n - 1 if rest.size == 0 else k0 + int(rest[0]) - 1
-            peak = float(np.max(force[k0:min(n, k0 + npk)]))
+            peak = float(np.max(force[k0 : min(n, k0 + npk)]))
             w = landing_energy(force[:, j], z_target[:, j], int(k0), int(k1))
             rs, ok = restore_samples(w, opts.energy_tol_J)
-            out.append(LandingEvent(j, int(k0), int(k1), peak, float(min(0.0, w.min())), rs,
-                                    ok))
+            out.append(LandingEvent(j, int(k0), int(k1), peak, float(min(0.0, w.min())), rs, ok))
     return out
 
 
@@ -177,12 +182,13 @@ def true_touchdowns(contact: np.ndarray, opts: MetricOptions) -> np.ndarray:
     c = np.asarray(contact, dtype=bool)
     ns = opts.samples(opts.min_swing_s)
     rises = np.flatnonzero(c[1:] & ~c[:-1]) + 1
-    keep = [k for k in rises if k >= ns and not c[k - ns:k].any()]
+    keep = [k for k in rises if k >= ns and not c[k - ns : k].any()]
     return np.asarray(keep, dtype=int)
 
 
-def double_contacts(true_force: np.ndarray, opts: MetricOptions, *, start: int = 0
-                    ) -> tuple[int, int]:
+def double_contacts(
+    true_force: np.ndarray, opts: MetricOptions, *, start: int = 0
+) -> tuple[int, int]:
     """Count double contacts (a bounce re-made within the window) over both feet.
 
     Args:
@@ -202,15 +208,16 @@ def double_contacts(true_force: np.ndarray, opts: MetricOptions, *, start: int =
             if k0 < start:
                 continue
             landings += 1
-            w = c[k0:k0 + nw + 1]
+            w = c[k0 : k0 + nw + 1]
             broke = np.flatnonzero(~w)
-            if broke.size and w[broke[0]:].any():
+            if broke.size and w[broke[0] :].any():
                 count += 1
     return count, landings
 
 
-def zmp_deviation(zmp: np.ndarray, zmp_ref: np.ndarray, mask: np.ndarray | None = None
-                  ) -> tuple[float, float]:
+def zmp_deviation(
+    zmp: np.ndarray, zmp_ref: np.ndarray, mask: np.ndarray | None = None
+) -> tuple[float, float]:
     """RMS and maximum of ``|zmp - zmp_ref|`` over the samples where both are finite [m]."""
     e = np.asarray(zmp, dtype=float) - np.asarray(zmp_ref, dtype=float)
     ok = np.all(np.isfinite(e), axis=1)

@@ -14,8 +14,11 @@ __all__ = ["energy_series", "write_figures"]
 
 _SIDES = ("left", "right")
 _COLORS = ("tab:blue", "tab:red")
-_TITLES = {"none": "without landing force control", "damping": "damping control (eq. 12)",
-           "popc": "PO/PC"}
+_TITLES = {
+    "none": "without landing force control",
+    "damping": "damping control (eq. 12)",
+    "popc": "PO/PC",
+}
 
 
 def energy_series(df: Any, events: list) -> np.ndarray:
@@ -27,8 +30,9 @@ def energy_series(df: Any, events: list) -> np.ndarray:
     cmd = df[["lc_z1_0", "lc_z1_1"]].to_numpy()
     z_eff = np.vstack([cmd[:1], cmd[:-1]])
     for e in events:
-        out[e.k0:e.k1 + 1, e.foot] = landing_energy(force[:, e.foot], z_eff[:, e.foot], e.k0,
-                                                    e.k1)
+        out[e.k0 : e.k1 + 1, e.foot] = landing_energy(
+            force[:, e.foot], z_eff[:, e.foot], e.k0, e.k1
+        )
     return out
 
 
@@ -37,8 +41,9 @@ def _window(df: Any, t0: float, t1: float) -> np.ndarray:
     return (t >= t0) & (t <= t1)
 
 
-def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: float = 2.0,
-                  t1: float = 7.0) -> list[Path]:
+def write_figures(
+    results: dict[str, Any], out_dir: Path, *, robot: Any, t0: float = 2.0, t1: float = 7.0
+) -> list[Path]:
     """Write the figures for the trials in ``results`` (controller -> TrialResult).
 
     Files: ``fig_foot_height_<c>.png`` (Figs. 8, 12, 16), ``fig_force_<c>.png`` (Figs. 9, 14,
@@ -72,10 +77,21 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
         # foot height (Figs. 8, 12, 16)
         fig, ax = plt.subplots(figsize=(8, 3.2))
         for j, s in enumerate(_SIDES):
-            ax.plot(t, 1e3 * df[f"lc_z1_{j}"].to_numpy()[sel], color=_COLORS[j], lw=1,
-                    label=f"{s}: commanded z1")
-            ax.plot(t, 1e3 * df[f"true_foot_pos_{s}_z"].to_numpy()[sel], color=_COLORS[j],
-                    lw=0.8, ls="--", label=f"{s}: true sole height")
+            ax.plot(
+                t,
+                1e3 * df[f"lc_z1_{j}"].to_numpy()[sel],
+                color=_COLORS[j],
+                lw=1,
+                label=f"{s}: commanded z1",
+            )
+            ax.plot(
+                t,
+                1e3 * df[f"true_foot_pos_{s}_z"].to_numpy()[sel],
+                color=_COLORS[j],
+                lw=0.8,
+                ls="--",
+                label=f"{s}: true sole height",
+            )
         ax.set_xlabel("time [s]")
         ax.set_ylabel("foot height [mm]")
         ax.set_title(f"Foot height, {title}")
@@ -85,8 +101,13 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
         # landing force (Figs. 9, 14, 18)
         fig, ax = plt.subplots(figsize=(8, 3.2))
         for j, s in enumerate(_SIDES):
-            ax.plot(t, df[f"lc_force_{j}"].to_numpy()[sel], color=_COLORS[j], lw=1,
-                    label=f"{s} (FSR sum, filtered)")
+            ax.plot(
+                t,
+                df[f"lc_force_{j}"].to_numpy()[sel],
+                color=_COLORS[j],
+                lw=1,
+                label=f"{s} (FSR sum, filtered)",
+            )
         ax.axhline(res.mass_kg * 9.81, color="k", lw=0.8, ls=":", label="weight m g")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("force f [N]")
@@ -100,8 +121,14 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
         for j, s in enumerate(_SIDES):
             ax.plot(t, 1e3 * w[:, j], color=_COLORS[j], lw=1, label=f"{s}: landing observer")
             if c == "popc":
-                ax.plot(t, 1e3 * df[f"lc_energy_{j}"].to_numpy()[sel], color=_COLORS[j],
-                        lw=0.8, ls="--", label=f"{s}: PO's own W")
+                ax.plot(
+                    t,
+                    1e3 * df[f"lc_energy_{j}"].to_numpy()[sel],
+                    color=_COLORS[j],
+                    lw=0.8,
+                    ls="--",
+                    label=f"{s}: PO's own W",
+                )
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("energy W [mJ]")
@@ -113,8 +140,7 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
             fig, ax = plt.subplots(figsize=(8, 3.2))
             key = "lc_dz" if c == "damping" else "lc_dz_pc"
             for j, s in enumerate(_SIDES):
-                ax.plot(t, 1e3 * df[f"{key}_{j}"].to_numpy()[sel], color=_COLORS[j], lw=1,
-                        label=s)
+                ax.plot(t, 1e3 * df[f"{key}_{j}"].to_numpy()[sel], color=_COLORS[j], lw=1, label=s)
             ax.set_xlabel("time [s]")
             sym = "Δz_d" if c == "damping" else "Δz_pc"
             ax.set_ylabel(f"{sym} [mm]")
@@ -123,8 +149,9 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
             ax.grid(alpha=0.3)
             save(fig, "fig_dz_d_damping.png" if c == "damping" else "fig_dz_pc_popc.png")
     # ZMP (Fig. 20)
-    fig, axes = plt.subplots(len(results), 1, figsize=(9, 2.6 * len(results)), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(results), 1, figsize=(9, 2.6 * len(results)), sharex=True, squeeze=False
+    )
     L, W = robot.sole.length, robot.sole.width
     for ax, (c, res) in zip(axes[:, 0], results.items(), strict=True):
         df = res.df
@@ -138,8 +165,9 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
             for a, b in zip(edges[::2], edges[1::2], strict=True):
                 i = (a + b - 1) // 2
                 cx, cy = px[i] + robot.sole.x_offset, py[i]
-                ax.add_patch(Rectangle((cx - L / 2, cy - W / 2), L, W, fill=False,
-                                       ec=_COLORS[j], lw=0.8))
+                ax.add_patch(
+                    Rectangle((cx - L / 2, cy - W / 2), L, W, fill=False, ec=_COLORS[j], lw=0.8)
+                )
         ax.plot(zmp[:, 0], zmp[:, 1], "k-", lw=0.7, label="measured ZMP")
         zr = df[["zmp_ref_x", "zmp_ref_y"]].to_numpy()[sel]
         ax.plot(zr[:, 0], zr[:, 1], color="tab:green", lw=0.7, ls="--", label="planned ZMP")
@@ -150,8 +178,9 @@ def write_figures(results: dict[str, Any], out_dir: Path, *, robot: Any, t0: flo
     axes[-1, 0].set_xlabel("x [m]")
     save(fig, "fig_zmp.png")
     # the three forces together
-    fig, axes = plt.subplots(len(results), 1, figsize=(8, 2.2 * len(results)), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(results), 1, figsize=(8, 2.2 * len(results)), sharex=True, squeeze=False
+    )
     for ax, (c, res) in zip(axes[:, 0], results.items(), strict=True):
         df = res.df
         sel = _window(df, t0, t1)

@@ -100,25 +100,49 @@ class RobustnessMap:
 #: The three coarse grids (full mode).
 MAPS: tuple[RobustnessMap, ...] = (
     RobustnessMap(
-        "landing_ground_speed", "ground_error_m",
+        "landing_ground_speed",
+        "ground_error_m",
         (-0.01, -0.005, -0.002, 0.0, 0.0012, 0.003, 0.005, 0.007, 0.01),
-        "speed_factor", (0.5, 1.0, 1.5, 2.0), "landing_robustness.toml",
-        "seed 000 landing robustness: ground-height error x walking speed, 4 controllers"),
+        "speed_factor",
+        (0.5, 1.0, 1.5, 2.0),
+        "landing_robustness.toml",
+        "seed 000 landing robustness: ground-height error x walking speed, 4 controllers",
+    ),
     RobustnessMap(
-        "landing_ground_legs", "ground_error_m", (-0.002, 0.0, 0.0012, 0.003, 0.005),
-        "leg_length_diff_m", (0.0, 0.0005, 0.001, 0.002), "landing_robustness_legs.toml",
-        "seed 000 landing robustness: ground-height error x leg-length difference, 4 controllers"),
+        "landing_ground_legs",
+        "ground_error_m",
+        (-0.002, 0.0, 0.0012, 0.003, 0.005),
+        "leg_length_diff_m",
+        (0.0, 0.0005, 0.001, 0.002),
+        "landing_robustness_legs.toml",
+        "seed 000 landing robustness: ground-height error x leg-length difference, 4 controllers",
+    ),
     RobustnessMap(
-        "landing_timing_noise", "control_period_s", (0.002, 0.005, 0.01),
-        "fsr_noise_N", (0.0, 0.3, 1.0, 3.0), "landing_robustness_timing.toml",
-        "seed 000 landing robustness: control period x FSR noise, 4 controllers"),
+        "landing_timing_noise",
+        "control_period_s",
+        (0.002, 0.005, 0.01),
+        "fsr_noise_N",
+        (0.0, 0.3, 1.0, 3.0),
+        "landing_robustness_timing.toml",
+        "seed 000 landing robustness: control period x FSR noise, 4 controllers",
+    ),
 )
 
 #: The shortened smoke version (``quick``): one 2 x 2 map, two-step walks, one seed.
-_QUICK_MAP = RobustnessMap("landing_ground_speed_quick", "ground_error_m", (0.0, 0.003),
-                           "speed_factor", (1.0, 2.0), "", "smoke test of the robustness sweep")
+_QUICK_MAP = RobustnessMap(
+    "landing_ground_speed_quick",
+    "ground_error_m",
+    (0.0, 0.003),
+    "speed_factor",
+    (1.0, 2.0),
+    "",
+    "smoke test of the robustness sweep",
+)
 _QUICK_GRID: dict[str, tuple[float, ...]] = {
-    "damping_v_mps": (0.03, 0.15), "damping_omega_per_s": (8.0,), "damping_sigma_on": (0.8,)}
+    "damping_v_mps": (0.03, 0.15),
+    "damping_omega_per_s": (8.0,),
+    "damping_sigma_on": (0.8,),
+}
 _QUICK_STEPS = 2
 
 #: Axis labels: (label, factor from SI to the shown unit).
@@ -135,8 +159,13 @@ def _grid_axis(values: tuple[Any, ...]) -> dict[str, list[Any]]:
     return {"values": list(values)}
 
 
-def tuning_config(*, grid: dict[str, tuple[float, ...]] = TUNING_GRID, steps: int = STEPS,
-                  repeats: int = REPEATS, name: str = "landing_damping_tuning") -> dict[str, Any]:
+def tuning_config(
+    *,
+    grid: dict[str, tuple[float, ...]] = TUNING_GRID,
+    steps: int = STEPS,
+    repeats: int = REPEATS,
+    name: str = "landing_damping_tuning",
+) -> dict[str, Any]:
     """The damping search as a sweep (a mapping as the TOML file would parse): controller
     ``damping`` at the nominal condition over ``grid``."""
     return {
@@ -145,21 +174,26 @@ def tuning_config(*, grid: dict[str, tuple[float, ...]] = TUNING_GRID, steps: in
         "seed": SWEEP_SEED,
         "repeats": repeats,
         "description": "seed 000 landing: damping control (eq. 12) tuned by grid search at the "
-                       "nominal condition",
+        "nominal condition",
         "fixed": {"robot": "hansaram7", "steps": steps, "controller": "damping", **NOMINAL},
         "design": {"kind": "grid", "params": {k: _grid_axis(v) for k, v in grid.items()}},
     }
 
 
-def map_config(m: RobustnessMap, tuned: dict[str, float], *, steps: int = STEPS,
-               repeats: int = REPEATS) -> dict[str, Any]:
+def map_config(
+    m: RobustnessMap, tuned: dict[str, float], *, steps: int = STEPS, repeats: int = REPEATS
+) -> dict[str, Any]:
     """One robustness map as a sweep: the four controllers x ``m.x`` x ``m.y``, the other
     parameters nominal, the tuned damping values fixed (the same in every condition)."""
     fixed: dict[str, Any] = {"robot": "hansaram7", "steps": steps}
     fixed.update({k: v for k, v in NOMINAL.items() if k not in (m.x, m.y)})
-    fixed.update({"tuned_v_mps": float(tuned["v_mps"]),
-                  "tuned_omega_per_s": float(tuned["omega_per_s"]),
-                  "tuned_sigma_on": float(tuned["sigma_on"])})
+    fixed.update(
+        {
+            "tuned_v_mps": float(tuned["v_mps"]),
+            "tuned_omega_per_s": float(tuned["omega_per_s"]),
+            "tuned_sigma_on": float(tuned["sigma_on"]),
+        }
+    )
     return {
         "name": m.name,
         "task": "landing_trial",
@@ -167,11 +201,14 @@ def map_config(m: RobustnessMap, tuned: dict[str, float], *, steps: int = STEPS,
         "repeats": repeats,
         "description": m.description,
         "fixed": fixed,
-        "design": {"kind": "grid", "params": {
-            "controller": _grid_axis(ROBUST_CONTROLLERS),
-            m.x: _grid_axis(m.x_values),
-            m.y: _grid_axis(m.y_values),
-        }},
+        "design": {
+            "kind": "grid",
+            "params": {
+                "controller": _grid_axis(ROBUST_CONTROLLERS),
+                m.x: _grid_axis(m.x_values),
+                m.y: _grid_axis(m.y_values),
+            },
+        },
     }
 
 
@@ -196,19 +233,26 @@ def best_tuning(df: Any) -> dict[str, Any]:
         peak = _num(g, "metric.peak_force_N")[ok]
         dc = _num(g, "metric.double_contacts")[ok]
         zmp = _num(g, "metric.zmp_dev_rms_m")[ok]
-        rows.append({
-            "v_mps": float(v), "omega_per_s": float(w), "sigma_on": float(son),
-            "trials": len(g), "not_ok": int((~ok).sum()),
-            "peak_force_N": float(np.mean(peak)) if peak.size else math.nan,
-            "double_contacts": float(np.mean(dc)) if dc.size else math.nan,
-            "zmp_dev_rms_m": float(np.mean(zmp)) if zmp.size else math.nan,
-            "min_energy_J": (float(np.mean(_num(g, "metric.min_energy_J")[ok])) if ok.any()
-                             else math.nan),
-        })
+        rows.append(
+            {
+                "v_mps": float(v),
+                "omega_per_s": float(w),
+                "sigma_on": float(son),
+                "trials": len(g),
+                "not_ok": int((~ok).sum()),
+                "peak_force_N": float(np.mean(peak)) if peak.size else math.nan,
+                "double_contacts": float(np.mean(dc)) if dc.size else math.nan,
+                "zmp_dev_rms_m": float(np.mean(zmp)) if zmp.size else math.nan,
+                "min_energy_J": (
+                    float(np.mean(_num(g, "metric.min_energy_J")[ok])) if ok.any() else math.nan
+                ),
+            }
+        )
 
     def score(r: dict[str, Any]) -> tuple:
         def fin(x: float) -> float:
             return x if math.isfinite(x) else math.inf
+
         return (r["not_ok"], fin(r["peak_force_N"]), fin(r["double_contacts"]))
 
     return {"best": min(rows, key=score), "grid": rows}
@@ -223,13 +267,18 @@ def aggregate_cells(df: Any, m: RobustnessMap) -> list[dict[str, Any]]:
         peak = _num(g, "metric.peak_force_N")[ok]
         zmp = _num(g, "metric.zmp_dev_rms_m")[ok]
         peak, zmp = peak[np.isfinite(peak)], zmp[np.isfinite(zmp)]
-        out.append({
-            "controller": str(c), m.x: float(x), m.y: float(y), "trials": len(g),
-            "success_rate": float(ok.mean()),
-            "errors": int((g["status"] == "error").sum()),
-            "peak_force_N": float(peak.mean()) if peak.size else math.nan,
-            "zmp_dev_rms_m": float(zmp.mean()) if zmp.size else math.nan,
-        })
+        out.append(
+            {
+                "controller": str(c),
+                m.x: float(x),
+                m.y: float(y),
+                "trials": len(g),
+                "success_rate": float(ok.mean()),
+                "errors": int((g["status"] == "error").sum()),
+                "peak_force_N": float(peak.mean()) if peak.size else math.nan,
+                "zmp_dev_rms_m": float(zmp.mean()) if zmp.size else math.nan,
+            }
+        )
     return out
 
 
@@ -241,8 +290,9 @@ def _controller_summary(cells: list[dict[str, Any]]) -> dict[str, Any]:
         peaks = [r["peak_force_N"] for r in mine if math.isfinite(r["peak_force_N"])]
         zmps = [r["zmp_dev_rms_m"] for r in mine if math.isfinite(r["zmp_dev_rms_m"])]
         out[c] = {
-            "success_rate": (sum(r["success_rate"] * r["trials"] for r in mine) / n
-                             if n else math.nan),
+            "success_rate": (
+                sum(r["success_rate"] * r["trials"] for r in mine) / n if n else math.nan
+            ),
             "cells_all_ok": sum(r["success_rate"] == 1.0 for r in mine),
             "cells": len(mine),
             "errors": sum(r["errors"] for r in mine),
@@ -260,11 +310,16 @@ def _draw(cells: list[dict[str, Any]], m: RobustnessMap, path: Path, *, title: s
     xs, ys = list(m.x_values), list(m.y_values)
     xl, xf = _AXIS.get(m.x, (m.x, 1.0))
     yl, yf = _AXIS.get(m.y, (m.y, 1.0))
-    rows = [("success_rate", "success rate", 1.0, "RdYlGn", "{:.1f}"),
-            ("peak_force_N", "mean peak force (walked) [N]", 1.0, "viridis", "{:.0f}"),
-            ("zmp_dev_rms_m", "mean ZMP dev. RMS (walked) [mm]", 1e3, "viridis", "{:.0f}")]
-    fig = Figure(figsize=(3.1 * len(ROBUST_CONTROLLERS) + 1.2, 2.6 * len(rows) + 0.6), dpi=90,
-                 layout="constrained")
+    rows = [
+        ("success_rate", "success rate", 1.0, "RdYlGn", "{:.1f}"),
+        ("peak_force_N", "mean peak force (walked) [N]", 1.0, "viridis", "{:.0f}"),
+        ("zmp_dev_rms_m", "mean ZMP dev. RMS (walked) [mm]", 1e3, "viridis", "{:.0f}"),
+    ]
+    fig = Figure(
+        figsize=(3.1 * len(ROBUST_CONTROLLERS) + 1.2, 2.6 * len(rows) + 0.6),
+        dpi=90,
+        layout="constrained",
+    )
     axes = fig.subplots(len(rows), len(ROBUST_CONTROLLERS), squeeze=False)
     for i, (key, label, scale, cmap, fmt) in enumerate(rows):
         z = np.full((len(ROBUST_CONTROLLERS), len(ys), len(xs)), np.nan)
@@ -280,21 +335,33 @@ def _draw(cells: list[dict[str, Any]], m: RobustnessMap, path: Path, *, title: s
         if key == "success_rate":
             vmin, vmax = 0.0, 1.0
         else:
-            vmin, vmax = ((float(finite.min()), float(finite.max())) if finite.size
-                          else (0.0, 1.0))
+            vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
         mesh = None
         for k, c in enumerate(ROBUST_CONTROLLERS):
             ax = axes[i, k]
             ax.set_facecolor("#c8c8c8")  # no trial walked: no peak / ZMP number
-            mesh = ax.imshow(np.ma.masked_invalid(z[k]), origin="lower", aspect="auto",
-                             cmap=cmap, vmin=vmin, vmax=vmax)
+            mesh = ax.imshow(
+                np.ma.masked_invalid(z[k]),
+                origin="lower",
+                aspect="auto",
+                cmap=cmap,
+                vmin=vmin,
+                vmax=vmax,
+            )
             for iy in range(len(ys)):
                 for ix in range(len(xs)):
                     if np.isfinite(z[k, iy, ix]):
                         u = (z[k, iy, ix] - vmin) / (vmax - vmin) if vmax > vmin else 1.0
                         dark = cmap == "viridis" and u < 0.5  # readable on dark cells
-                        ax.text(ix, iy, fmt.format(z[k, iy, ix]), ha="center", va="center",
-                                fontsize=7, color="white" if dark else "black")
+                        ax.text(
+                            ix,
+                            iy,
+                            fmt.format(z[k, iy, ix]),
+                            ha="center",
+                            va="center",
+                            fontsize=7,
+                            color="white" if dark else "black",
+                        )
             ax.set_xticks(range(len(xs)), [f"{v * xf:g}" for v in xs], fontsize=7)
             ax.set_yticks(range(len(ys)), [f"{v * yf:g}" for v in ys], fontsize=7)
             if i == 0:
@@ -308,22 +375,30 @@ def _draw(cells: list[dict[str, Any]], m: RobustnessMap, path: Path, *, title: s
     fig.savefig(path, format="png")
 
 
-def _run_sweep(cfg: dict[str, Any], out: Path, *, workers: int | None, progress: bool
-               ) -> tuple[Any, dict[str, Any]]:
+def _run_sweep(
+    cfg: dict[str, Any], out: Path, *, workers: int | None, progress: bool
+) -> tuple[Any, dict[str, Any]]:
     from bipedlab.sweep import load_results, run_sweep
 
     t0 = time.perf_counter()
     s = run_sweep(cfg, out=out, workers=workers, progress=progress)
-    info = {"out": str(out), "tasks": s.total, "skipped": s.skipped, "done": s.done,
-            "failed": s.failed, "by_status": dict(s.by_status), "remaining": s.remaining,
-            "workers": s.workers, "wall_time_s": round(time.perf_counter() - t0, 2)}
+    info = {
+        "out": str(out),
+        "tasks": s.total,
+        "skipped": s.skipped,
+        "done": s.done,
+        "failed": s.failed,
+        "by_status": dict(s.by_status),
+        "remaining": s.remaining,
+        "workers": s.workers,
+        "wall_time_s": round(time.perf_counter() - t0, 2),
+    }
     return load_results(out), info
 
 
-
-
-def robustness(out_dir: str | Path, *, quick: bool = False, workers: int | None = None,
-               progress: bool = False) -> dict[str, Any]:
+def robustness(
+    out_dir: str | Path, *, quick: bool = False, workers: int | None = None, progress: bool = False
+) -> dict[str, Any]:
     """Tune damping at the nominal condition, run the robustness maps, draw the heat maps.
 
     Args:
@@ -347,29 +422,47 @@ def robustness(out_dir: str | Path, *, quick: bool = False, workers: int | None 
     maps = (_QUICK_MAP,) if quick else MAPS
     grid = _QUICK_GRID if quick else TUNING_GRID
     t0 = time.perf_counter()
-    tcfg = tuning_config(grid=grid, steps=steps, repeats=repeats,
-                         name="landing_damping_tuning" + ("_quick" if quick else ""))
-    tdf, tinfo = _run_sweep(tcfg, out / "sweeps" / tcfg["name"], workers=workers,
-                            progress=progress)
+    tcfg = tuning_config(
+        grid=grid,
+        steps=steps,
+        repeats=repeats,
+        name="landing_damping_tuning" + ("_quick" if quick else ""),
+    )
+    tdf, tinfo = _run_sweep(tcfg, out / "sweeps" / tcfg["name"], workers=workers, progress=progress)
     tuning = best_tuning(tdf)
     tuned = tuning["best"]
     summary: dict[str, Any] = {
-        "nominal": NOMINAL, "steps": steps, "repeats": repeats, "quick": quick,
-        "tuning": {"sweep": tinfo, **tuning}, "maps": {},
+        "nominal": NOMINAL,
+        "steps": steps,
+        "repeats": repeats,
+        "quick": quick,
+        "tuning": {"sweep": tinfo, **tuning},
+        "maps": {},
     }
     for m in maps:
         cfg = map_config(m, tuned, steps=steps, repeats=repeats)
-        df, info = _run_sweep(cfg, out / "sweeps" / m.name, workers=workers,
-                              progress=progress)
+        df, info = _run_sweep(cfg, out / "sweeps" / m.name, workers=workers, progress=progress)
         cells = aggregate_cells(df, m)
         pd.DataFrame(cells).to_csv(out / f"robustness_{m.name}.csv", index=False)
         fig = out / f"robustness_{m.name}.png"
-        _draw(cells, m, fig, title=(
-            f"{m.name}: {repeats} seed(s) x {steps} steps per cell, others nominal; tuned "
-            f"damping v={tuned['v_mps']:g} m/s, w={tuned['omega_per_s']:g} 1/s, "
-            f"sigma_on={tuned['sigma_on']:g} mg"))
-        summary["maps"][m.name] = {"x": m.x, "y": m.y, "sweep": info, "figure": fig.name,
-                                   "controllers": _controller_summary(cells), "cells": cells}
+        _draw(
+            cells,
+            m,
+            fig,
+            title=(
+                f"{m.name}: {repeats} seed(s) x {steps} steps per cell, others nominal; tuned "
+                f"damping v={tuned['v_mps']:g} m/s, w={tuned['omega_per_s']:g} 1/s, "
+                f"sigma_on={tuned['sigma_on']:g} mg"
+            ),
+        )
+        summary["maps"][m.name] = {
+            "x": m.x,
+            "y": m.y,
+            "sweep": info,
+            "figure": fig.name,
+            "controllers": _controller_summary(cells),
+            "cells": cells,
+        }
     summary["wall_time_s"] = round(time.perf_counter() - t0, 2)
     summary = _clean(summary)
     (out / "robustness.json").write_text(json.dumps(summary, indent=2))

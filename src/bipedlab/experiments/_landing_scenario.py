@@ -51,8 +51,9 @@ def quintic_blend(u: np.ndarray) -> np.ndarray:
     return u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
 
 
-def _segments_to_series(t: np.ndarray, segments: list[tuple[float, float, float, float]]
-                        ) -> np.ndarray:
+def _segments_to_series(
+    t: np.ndarray, segments: list[tuple[float, float, float, float]]
+) -> np.ndarray:
     """Piecewise value: before the first segment 0; in a segment ``(ta, tb, va, vb)`` the
     quintic blend from ``va`` to ``vb``; between segments the last end value."""
     out = np.zeros_like(t, dtype=float)
@@ -125,8 +126,9 @@ def scaled_plan(n_steps: int, speed_factor: float = 1.0) -> FootstepPlan:
     if f == 1.0:
         return base
     t_double = base.t_double / f
-    return dataclasses.replace(base, t_single=base.t_single / f, t_double=t_double,
-                               t_contact=min(base.t_contact, t_double))
+    return dataclasses.replace(
+        base, t_single=base.t_single / f, t_double=t_double, t_contact=min(base.t_contact, t_double)
+    )
 
 
 @dataclass(frozen=True)
@@ -178,8 +180,7 @@ class LandingScenario:
 
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLERS:
-            raise ParameterError("controller", f"one of {', '.join(CONTROLLERS)}",
-                                 self.controller)
+            raise ParameterError("controller", f"one of {', '.join(CONTROLLERS)}", self.controller)
         check_range("ground_error_m", self.ground_error_m, -0.05, 0.05, unit="m")
         check_range("leg_length_diff_m", self.leg_length_diff_m, -0.05, 0.05, unit="m")
         check_int("n_steps", self.n_steps, 1, 1000)
@@ -195,8 +196,9 @@ class LandingScenario:
         if self.damping_v_mps is not None:
             check_range("damping_v_mps", self.damping_v_mps, 0.0, unit="m/s")
         if self.damping_omega_per_s is not None:
-            check_range("damping_omega_per_s", self.damping_omega_per_s, 0.0, lo_open=True,
-                        unit="1/s")
+            check_range(
+                "damping_omega_per_s", self.damping_omega_per_s, 0.0, lo_open=True, unit="1/s"
+            )
         if self.damping_sigma_on is not None:
             check_range("damping_sigma_on", self.damping_sigma_on, 0.0, 5.0, lo_open=True)
         check_range("settle_s", self.settle_s, 0.0, 10.0, unit="s")
@@ -211,5 +213,6 @@ class LandingScenario:
     def offsets(self, t: np.ndarray) -> np.ndarray:
         """All hidden foot-height offsets (N, 2) [m] at the pattern times ``t``."""
         t = np.asarray(t, dtype=float)
-        return (ground_error_offsets(self.plan(), t, self.ground_error_m)
-                + leg_length_offsets(len(t), self.leg_length_diff_m))
+        return ground_error_offsets(self.plan(), t, self.ground_error_m) + leg_length_offsets(
+            len(t), self.leg_length_diff_m
+        )

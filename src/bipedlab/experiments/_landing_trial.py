@@ -65,9 +65,15 @@ def _damping_params(sc: LandingScenario, mass: float) -> DampingLandingParams:
     return dataclasses.replace(p, **changes) if changes else p
 
 
-def trial_metrics(df: Any, mass_kg: float, dt: float, *, analysis_start_s: float,
-                  robot: Any, opts: MetricOptions | None = None
-                  ) -> tuple[dict[str, Any], list]:
+def trial_metrics(
+    df: Any,
+    mass_kg: float,
+    dt: float,
+    *,
+    analysis_start_s: float,
+    robot: Any,
+    opts: MetricOptions | None = None,
+) -> tuple[dict[str, Any], list]:
     """The experiment's metrics from a run log (columns written by :class:`LandingWalker`).
 
     Args:
@@ -101,8 +107,8 @@ def trial_metrics(df: Any, mass_kg: float, dt: float, *, analysis_start_s: float
     weight = mass_kg * G
     npk = opts.samples(opts.peak_window_s)
     n50 = opts.samples(0.05)
-    true_peaks = [float(true_f[e.k0:e.k0 + npk, e.foot].max()) for e in events]
-    peaks50 = [float(force[e.k0:e.k0 + n50, e.foot].max()) for e in events]
+    true_peaks = [float(true_f[e.k0 : e.k0 + npk, e.foot].max()) for e in events]
+    peaks50 = [float(force[e.k0 : e.k0 + n50, e.foot].max()) for e in events]
     peak = max((e.peak_N for e in events), default=float("nan"))
     m: dict[str, Any] = {
         "peak_force_N": peak,
@@ -144,18 +150,28 @@ def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> T
 
     base = get_robot("hansaram7")
     desc = dataclasses.replace(base, noise=dataclasses.replace(base.noise, fsr=sc.fsr_noise_N))
-    sim = Simulator(desc, SimOptions(noise=sc.noise, seed=sc.seed,
-                                     servo_delay_s=sc.servo_delay_s,
-                                     control_period=sc.control_period_s))
+    sim = Simulator(
+        desc,
+        SimOptions(
+            noise=sc.noise,
+            seed=sc.seed,
+            servo_delay_s=sc.servo_delay_s,
+            control_period=sc.control_period_s,
+        ),
+    )
     dt = sim.control_period
     plan = sc.plan()
     pat = preview_pattern(plan, pattern_com_height(desc), dt, swing=SwingProfile.from_seed000())
     wparams = None if sc.walker_feedback else WalkingControllerParams.open_loop(sim.robot)
     walker = WalkingController(sim.robot, pat, wparams, control_period=dt)
     mass = sim.mass
-    ctl = LandingWalker(walker, sc.controller, offsets=sc.offsets(pat.t), mass_kg=mass,
-                        damping=_damping_params(sc, mass) if sc.controller == "damping"
-                        else None)
+    ctl = LandingWalker(
+        walker,
+        sc.controller,
+        offsets=sc.offsets(pat.t),
+        mass_kg=mass,
+        damping=_damping_params(sc, mass) if sc.controller == "damping" else None,
+    )
     obs = sim.reset(ctl.initial_q(), settle_s=sc.settle_s, base_xy=walker.initial_base_xy)
     ctl.reset()
     recorder = None
@@ -174,11 +190,20 @@ def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> T
     com1 = sim.true_state().com
     df = run.log.to_frame()
     opts = MetricOptions(dt=dt, peak_window_s=plan.t_double if plan.t_double > 0 else 0.05)
-    metrics, events = trial_metrics(df, mass, dt, analysis_start_s=sc.analysis_start_s,
-                                    robot=sim.robot, opts=opts)
+    metrics, events = trial_metrics(
+        df, mass, dt, analysis_start_s=sc.analysis_start_s, robot=sim.robot, opts=opts
+    )
     fell = run.status.value == "fell"
     metrics["fell"] = fell
     metrics["distance_m"] = float(com1[0] - com0[0])
     metrics["sim_time_s"] = float(run.sim_time)
-    return TrialResult(sc, "fell" if fell else "ok", run.message, metrics, df, mass, events,
-                       Path(video_path) if recorder is not None else None)
+    return TrialResult(
+        sc,
+        "fell" if fell else "ok",
+        run.message,
+        metrics,
+        df,
+        mass,
+        events,
+        Path(video_path) if recorder is not None else None,
+    )

@@ -44,9 +44,14 @@ __all__ = ["LandingWalker", "make_landing_controller"]
 _PHASE_CODE = {ContactPhase.SWING: 0, ContactPhase.CONTACT: 1, ContactPhase.SUPPORT: 2}
 
 
-def make_landing_controller(kind: str, dt: float, mass_kg: float, *,
-                            damping: DampingLandingParams | None = None,
-                            popc: PoPcParams | None = None) -> Any:
+def make_landing_controller(
+    kind: str,
+    dt: float,
+    mass_kg: float,
+    *,
+    damping: DampingLandingParams | None = None,
+    popc: PoPcParams | None = None,
+) -> Any:
     """One foot's landing controller.
 
     Args:
@@ -59,8 +64,9 @@ def make_landing_controller(kind: str, dt: float, mass_kg: float, *,
     if kind == "none":
         return NoLandingControl()
     if kind == "damping":
-        return DampingLandingController(damping or DampingLandingParams.from_paper(
-            dt, mass_kg=mass_kg))
+        return DampingLandingController(
+            damping or DampingLandingParams.from_paper(dt, mass_kg=mass_kg)
+        )
     if kind == "popc":
         return PassivityObserverController(popc or PoPcParams.from_paper(dt))
     raise ParameterError("kind", "one of none, damping, popc", kind)
@@ -85,9 +91,16 @@ class LandingWalker:
         popc: Optional PO/PC parameters.
     """
 
-    def __init__(self, walker: Any, kind: str, *, offsets: np.ndarray | None = None,
-                 mass_kg: float, damping: DampingLandingParams | None = None,
-                 popc: PoPcParams | None = None) -> None:
+    def __init__(
+        self,
+        walker: Any,
+        kind: str,
+        *,
+        offsets: np.ndarray | None = None,
+        mass_kg: float,
+        damping: DampingLandingParams | None = None,
+        popc: PoPcParams | None = None,
+    ) -> None:
         self.walker = walker
         self.kind = kind
         self.dt = walker.dt
@@ -97,8 +110,10 @@ class LandingWalker:
             raise ParameterError("offsets", f"a finite ({n}, 2) array [m]", self.offsets.shape)
         det_params = ContactPhaseParams.for_weight(mass_kg, self.dt, filter_time_constant_s=0.0)
         self.feet = [
-            _Foot(ContactPhaseDetector(det_params),
-                  make_landing_controller(kind, self.dt, mass_kg, damping=damping, popc=popc))
+            _Foot(
+                ContactPhaseDetector(det_params),
+                make_landing_controller(kind, self.dt, mass_kg, damping=damping, popc=popc),
+            )
             for _ in LEG_ORDER
         ]
         self.reset()
@@ -128,7 +143,7 @@ class LandingWalker:
         for j in range(2):
             if self.offsets[0, j] != 0.0:
                 z = self.walker.foot_p[0, j, 2] + self.offsets[0, j]
-                q[6 * j:6 * j + 6] = self._leg_q(0, j, z)
+                q[6 * j : 6 * j + 6] = self._leg_q(0, j, z)
         return q
 
     def step(self, obs: Observation) -> JointCommand:
@@ -160,11 +175,18 @@ class LandingWalker:
             phase[j] = _PHASE_CODE[ph]
             target = z1[j] + self.offsets[i, j]
             if target != z2:
-                q[6 * j:6 * j + 6] = self._leg_q(i, j, target)
+                q[6 * j : 6 * j + 6] = self._leg_q(i, j, target)
         ref = dict(cmd.ref)
-        ref.update({
-            "lc_force": force, "lc_phase": phase, "lc_z2": w.foot_p[i, :, 2].copy(),
-            "lc_z1": z1, "lc_dz": z1 - w.foot_p[i, :, 2], "lc_energy": energy,
-            "lc_dz_pc": dz_pc, "lc_offset": self.offsets[i].copy(),
-        })
+        ref.update(
+            {
+                "lc_force": force,
+                "lc_phase": phase,
+                "lc_z2": w.foot_p[i, :, 2].copy(),
+                "lc_z1": z1,
+                "lc_dz": z1 - w.foot_p[i, :, 2],
+                "lc_energy": energy,
+                "lc_dz_pc": dz_pc,
+                "lc_offset": self.offsets[i].copy(),
+            }
+        )
         return JointCommand(q=q, ref=ref)

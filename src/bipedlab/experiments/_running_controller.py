@@ -69,8 +69,9 @@ G = 9.81
 #: accelerometer is now trusted 10x less (0.5 rad per tick, a ~35 s correction) and the bias is
 #: not estimated (the simulated gyros have none; a real robot would calibrate it standing):
 #: errors 0.6/0.4 deg (old pattern) and 0.9/2.3 deg (new), roll/pitch, over 9.5 s open loop.
-KALMAN = AttitudeKalmanParams(initial_angle_std=0.01, initial_bias_std=0.002,
-                              accel_angle_noise=0.5, estimate_bias=False)
+KALMAN = AttitudeKalmanParams(
+    initial_angle_std=0.01, initial_bias_std=0.002, accel_angle_noise=0.5, estimate_bias=False
+)
 #: contact threshold of the open-loop touchdown event, fraction of the weight (as the stabiliser's)
 CONTACT_FRACTION = 0.06
 _FLIGHT_CODE = PHASE_CODES.index(RunPhase.FLIGHT)
@@ -116,12 +117,10 @@ class RunningRealism:
     @classmethod
     def ideal(cls) -> RunningRealism:
         """No lag, no noise, exact model, the robot's bushing, friction 1.0."""
-        return cls(servo_delay_s=0.0, mass_error=0.0, com_error_m=0.0, noise=False,
-                   friction=1.0)
+        return cls(servo_delay_s=0.0, mass_error=0.0, com_error_m=0.0, noise=False, friction=1.0)
 
 
-def sim_robot(realism: RunningRealism, base: str | RobotDescription = "hrp2lr"
-              ) -> RobotDescription:
+def sim_robot(realism: RunningRealism, base: str | RobotDescription = "hrp2lr") -> RobotDescription:
     """The simulated robot: ``base`` with the realism's friction and bushing stiffness."""
     d = get_robot(base)
     b = d.bushing
@@ -139,9 +138,15 @@ def pattern_model(robot: RobotDescription, realism: RunningRealism) -> RobotDesc
     m_body = sum(lk.mass for lk in robot.body_links)
     scale = (m_body + extra) / m_body
     links = tuple(
-        Link(lk.name, lk.mass * scale, lk.size,
-             (lk.pos[0] + realism.com_error_m, lk.pos[1], lk.pos[2]), lk.rgba)
-        for lk in robot.body_links)
+        Link(
+            lk.name,
+            lk.mass * scale,
+            lk.size,
+            (lk.pos[0] + realism.com_error_m, lk.pos[1], lk.pos[2]),
+            lk.rgba,
+        )
+        for lk in robot.body_links
+    )
     return dataclasses.replace(robot, body_links=links)
 
 
@@ -149,17 +154,27 @@ def mass_model(robot: RobotDescription) -> MassModel:
     """The :class:`~bipedlab.patterns.running.MassModel` of ``robot``: its uniform boxes (as
     the MJCF builder writes them; the sole plate below the bushing rides with the ankle-roll
     frame, the bushing's deflection is neglected)."""
-    body = tuple((lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
-                 for lk in robot.body_links)
-    leg = [(f, lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
-           for f, lk in enumerate(robot.leg_links)]
+    body = tuple(
+        (lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
+        for lk in robot.body_links
+    )
+    leg = [
+        (f, lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
+        for f, lk in enumerate(robot.leg_links)
+    ]
     if robot.bushing is not None:
         s = robot.sole
-        plate = Link("sole_plate", robot.sole_link, (s.length, s.width, s.thickness),
-                     (0.0, 0.0, 0.0))
-        leg.append((5, robot.sole_link,
-                    (s.x_offset, s.y_offset, -robot.leg.ankle_to_sole + s.thickness / 2),
-                    tuple(map(float, plate.inertia))))
+        plate = Link(
+            "sole_plate", robot.sole_link, (s.length, s.width, s.thickness), (0.0, 0.0, 0.0)
+        )
+        leg.append(
+            (
+                5,
+                robot.sole_link,
+                (s.x_offset, s.y_offset, -robot.leg.ankle_to_sole + s.thickness / 2),
+                tuple(map(float, plate.inertia)),
+            )
+        )
     return MassModel(body=body, leg=tuple(leg))
 
 
@@ -171,8 +186,12 @@ def mass_model(robot: RobotDescription) -> MassModel:
 MOMENTUM_ITERATIONS = 0
 
 
-def build_pattern(params: RunningPatternParams, model: RobotDescription, *,
-                  momentum_iterations: int = MOMENTUM_ITERATIONS) -> RunningPattern:
+def build_pattern(
+    params: RunningPatternParams,
+    model: RobotDescription,
+    *,
+    momentum_iterations: int = MOMENTUM_ITERATIONS,
+) -> RunningPattern:
     """Pattern + IK with the (perturbed) model's mass, whole-body CoM and (with
     ``momentum_iterations`` > 0) centroidal angular momentum kept near zero by body roll and
     pitch (docs/running.md)."""
@@ -180,17 +199,32 @@ def build_pattern(params: RunningPatternParams, model: RobotDescription, *,
     pat = running_pattern(prm)
     c0 = com_in_body(model, model.standing_joint_angles())
     if momentum_iterations > 0:
-        pat.solve_ik(model.leg, body_offset=tuple(c0), iterations=5,
-                     mass_model=mass_model(model), momentum_iterations=momentum_iterations)
+        pat.solve_ik(
+            model.leg,
+            body_offset=tuple(c0),
+            iterations=5,
+            mass_model=mass_model(model),
+            momentum_iterations=momentum_iterations,
+        )
     else:
-        pat.solve_ik(model.leg, com_in_body=lambda q: com_in_body(model, q),
-                     body_offset=tuple(c0), iterations=5)
+        pat.solve_ik(
+            model.leg,
+            com_in_body=lambda q: com_in_body(model, q),
+            body_offset=tuple(c0),
+            iterations=5,
+        )
     return pat
 
 
-def stabilizer_params(robot: RobotDescription, pattern: RunningPattern, *,
-                      lip_hz: float = 1.5, posture_hz: float = 2.0, lip_rate_filter_s: float = 0.01,
-                      **flags: bool) -> RunningStabilizerParams:
+def stabilizer_params(
+    robot: RobotDescription,
+    pattern: RunningPattern,
+    *,
+    lip_hz: float = 1.5,
+    posture_hz: float = 2.0,
+    lip_rate_filter_s: float = 0.01,
+    **flags: bool,
+) -> RunningStabilizerParams:
     """Stabiliser gains for ``robot`` (seed 001 gives only the filter time constants and the
     impact thresholds; the rest is ``docs/running.md``)."""
     dt = robot.control_period
@@ -204,17 +238,20 @@ def stabilizer_params(robot: RobotDescription, pattern: RunningPattern, *,
     c0 = com_in_body(robot, robot.standing_joint_angles())
     return RunningStabilizerParams(
         posture=BodyPostureParams.designed(dt, natural_frequency_hz=posture_hz),
-        lip=dataclasses.replace(LIPParams.designed(dt, mass_kg=mass, com_height_m=z_c,
-                                                   natural_frequency_hz=lip_hz),
-                                rate_filter_s=lip_rate_filter_s),
+        lip=dataclasses.replace(
+            LIPParams.designed(dt, mass_kg=mass, com_height_m=z_c, natural_frequency_hz=lip_hz),
+            rate_filter_s=lip_rate_filter_s,
+        ),
         foot_torque=TwoDofParams.foot_torque(k_e, dt, output_limit=0.2),
         force_difference=TwoDofParams.force_distribution(k_z, dt, output_limit=0.03),
-        impact=dataclasses.replace(ImpactAbsorberParams.scaled_to_weight(mass, dt=dt),
-                                   max_offset_m=0.04),
+        impact=dataclasses.replace(
+            ImpactAbsorberParams.scaled_to_weight(mass, dt=dt), max_offset_m=0.04
+        ),
         sole=LimitSole.rectangle(robot.sole.length, robot.sole.width, mu=robot.friction),
         body_com=tuple(float(x) for x in c0),
         contact_force_N=CONTACT_FRACTION * mass * G,
-        **flags)
+        **flags,
+    )
 
 
 def leg_stiffness(robot: RobotDescription, pattern: RunningPattern) -> float:
@@ -297,19 +334,33 @@ class RunningController:
         regen_vertical: re-plan the vertical CoM too (else horizontal only).
     """
 
-    def __init__(self, robot: RobotDescription, pattern: RunningPattern,
-                 stabilizer: RunningStabilizer | None = None, *,
-                 hold_in_flight: bool = True, touchdown_event: bool = False,
-                 max_hold_s: float = 0.15, leg_stiffness: float | None = None,
-                 lead_s: float = 0.0, regenerate: bool = False,
-                 regen_window_s: float = 0.02, regen_max_offset_m: float = 0.05,
-                 regen_vertical: bool = False) -> None:
+    def __init__(
+        self,
+        robot: RobotDescription,
+        pattern: RunningPattern,
+        stabilizer: RunningStabilizer | None = None,
+        *,
+        hold_in_flight: bool = True,
+        touchdown_event: bool = False,
+        max_hold_s: float = 0.15,
+        leg_stiffness: float | None = None,
+        lead_s: float = 0.0,
+        regenerate: bool = False,
+        regen_window_s: float = 0.02,
+        regen_max_offset_m: float = 0.05,
+        regen_vertical: bool = False,
+    ) -> None:
         self.hold_in_flight = hold_in_flight
         self.regenerate = regenerate
-        self.regen_window = int(round(check_range("regen_window_s", regen_window_s, 0.01, 0.1,
-                                                  unit="s") / robot.control_period))
-        self.regen_max = check_range("regen_max_offset_m", regen_max_offset_m, 0.0, 0.2,
-                                     lo_open=True, unit="m")
+        self.regen_window = int(
+            round(
+                check_range("regen_window_s", regen_window_s, 0.01, 0.1, unit="s")
+                / robot.control_period
+            )
+        )
+        self.regen_max = check_range(
+            "regen_max_offset_m", regen_max_offset_m, 0.0, 0.2, lo_open=True, unit="m"
+        )
         self.regen_vertical = regen_vertical
         if pattern.q is None:
             raise StateError("pattern.q", "joint angles solved by solve_ik()", None)
@@ -318,8 +369,9 @@ class RunningController:
         self.stab = stabilizer
         self.dt = robot.control_period
         self.touchdown_event = touchdown_event
-        self.max_hold = int(round(check_range("max_hold_s", max_hold_s, 0.0, 1.0, unit="s")
-                                  / self.dt))
+        self.max_hold = int(
+            round(check_range("max_hold_s", max_hold_s, 0.0, 1.0, unit="s") / self.dt)
+        )
         if leg_stiffness is not None:
             check_range("leg_stiffness", leg_stiffness, 0.0, lo_open=True, unit="N/m")
         self.leg_stiffness = leg_stiffness
@@ -354,9 +406,24 @@ class RunningController:
         self.kalman.reset()  # angles from the first accelerometer reading
         if self.stab is not None:
             self.stab.reset()
-        self.log: dict[str, list] = {k: [] for k in (
-            "t", "i", "phase", "fz", "fz_d", "tau", "rp", "lip", "dz_a", "dz_b", "angles",
-            "sat", "regen_offset")}
+        self.log: dict[str, list] = {
+            k: []
+            for k in (
+                "t",
+                "i",
+                "phase",
+                "fz",
+                "fz_d",
+                "tau",
+                "rp",
+                "lip",
+                "dz_a",
+                "dz_b",
+                "angles",
+                "sat",
+                "regen_offset",
+            )
+        }
 
     def _clock(self, f_z: np.ndarray) -> int:
         """The pattern sample of this tick; advances the pattern clock.
@@ -368,8 +435,11 @@ class RunningController:
         pat = self.pattern
         i = min(self.k, len(pat) - 1)
         if self.touchdown_event and self._td[i] >= 0 and self._land[i] >= 0:
-            thr = (self.stab.params.contact_force_N if self.stab is not None
-                   else CONTACT_FRACTION * pat.params.mass * G)
+            thr = (
+                self.stab.params.contact_force_N
+                if self.stab is not None
+                else CONTACT_FRACTION * pat.params.mass * G
+            )
             if f_z[self._land[i]] >= thr:
                 i = int(self._td[i])
             elif i == self._td[i] - 1 and self._held < self.max_hold:
@@ -406,8 +476,9 @@ class RunningController:
         p_feet_d, r_feet_d = np.stack([pr_d, pl_d]), np.stack([rr_d, rl_d])
         # leg-compliance feed-forward (not in seed 001, docs/running.md): lower each sole by
         # its designed vertical force over the leg's stiffness (lengthen the leg)
-        dz_ff = (np.zeros(2) if self.leg_stiffness is None
-                 else -pat.f_d[j, :, 2] / self.leg_stiffness)
+        dz_ff = (
+            np.zeros(2) if self.leg_stiffness is None else -pat.f_d[j, :, 2] / self.leg_stiffness
+        )
         lip = (-(p_feet[0] + p_feet[1]) / 2) - (-(p_feet_d[0] + p_feet_d[1]) / 2)
         dz_a, dz_b, ang = np.zeros(2), 0.0, np.zeros(2)
         sat = False
@@ -439,11 +510,24 @@ class RunningController:
                 self._foot_offset = p_feet - p_feet_d
             if isinstance(self.stab.landing, DesignRelativeAbsorber):
                 self.stab.landing.set_design(float(pat.f_d[i, :, 2].sum()))
-            out = self.stab.step(RunningInputs(
-                phase=pat.run_phase(i), f_d=pat.f_d[i], tau_d=pat.tau_d[i], f=f, tau=tau,
-                rp=rp_in, rp_d=pat.body_rpy[i, :2], gyro=gyro_in,
-                gyro_d=pat.body_omega[i, :2], r_body_d=r_bd, p_feet=p_feet_in, r_feet=r_feet,
-                p_feet_d=p_feet_d, r_feet_d=r_feet_d))
+            out = self.stab.step(
+                RunningInputs(
+                    phase=pat.run_phase(i),
+                    f_d=pat.f_d[i],
+                    tau_d=pat.tau_d[i],
+                    f=f,
+                    tau=tau,
+                    rp=rp_in,
+                    rp_d=pat.body_rpy[i, :2],
+                    gyro=gyro_in,
+                    gyro_d=pat.body_omega[i, :2],
+                    r_body_d=r_bd,
+                    p_feet=p_feet_in,
+                    r_feet=r_feet,
+                    p_feet_d=p_feet_d,
+                    r_feet_d=r_feet_d,
+                )
+            )
             dz_a, dz_b, ang = out.dz_a, out.dz_b, out.posture_angles
             pf = out.p_feet.copy()
             pf[:, 2] += dz_ff
@@ -464,8 +548,16 @@ class RunningController:
         lg["regen_offset"].append(lg_dc.copy())
         return JointCommand(q=q)
 
-    def _regen(self, i: int, q: np.ndarray, r_b: np.ndarray, p_feet: np.ndarray,
-               q_d: np.ndarray, r_bd: np.ndarray, p_feet_d: np.ndarray) -> np.ndarray:
+    def _regen(
+        self,
+        i: int,
+        q: np.ndarray,
+        r_b: np.ndarray,
+        p_feet: np.ndarray,
+        q_d: np.ndarray,
+        r_bd: np.ndarray,
+        p_feet_d: np.ndarray,
+    ) -> np.ndarray:
         """Online re-planning (``regenerate``): the CoM offset of this tick [m] (3,)."""
         pat = self.pattern
         ph = int(pat.phase[i])
@@ -495,8 +587,7 @@ class RunningController:
                     dv = np.clip(slope, -self.regen_max / 0.1, self.regen_max / 0.1)
                     if not self.regen_vertical:
                         d0[2] = dv[2] = 0.0
-                    self._plan = regenerate_com(pat, i, pat.com[i] + d0,
-                                                pat.com_vel[i] + dv)
+                    self._plan = regenerate_com(pat, i, pat.com[i] + d0, pat.com_vel[i] + dv)
                     self.replans.append((i, d0, dv))
                     self._win_foot = -1
         p = self._plan
@@ -504,8 +595,14 @@ class RunningController:
             return p.offset[i - p.start]
         return np.zeros(3)
 
-    def _ik(self, p_body: np.ndarray, r_body: np.ndarray, p_feet: np.ndarray,
-            r_feet: np.ndarray, q_d: np.ndarray) -> tuple[np.ndarray, bool]:
+    def _ik(
+        self,
+        p_body: np.ndarray,
+        r_body: np.ndarray,
+        p_feet: np.ndarray,
+        r_feet: np.ndarray,
+        q_d: np.ndarray,
+    ) -> tuple[np.ndarray, bool]:
         """Joint angles for body and feet poses (feet order :data:`FEET`); a leg out of reach
         keeps the pattern's angles (second return value True)."""
         q = np.empty(12)
@@ -513,17 +610,27 @@ class RunningController:
         for j, side in enumerate(LEG_ORDER):
             k = FEET.index(side)
             try:
-                q[6 * j:6 * j + 6] = leg_ik(self.robot.leg, r_body.T @ (p_feet[k] - p_body),
-                                            r_body.T @ r_feet[k], side, clamp=True)
+                q[6 * j : 6 * j + 6] = leg_ik(
+                    self.robot.leg,
+                    r_body.T @ (p_feet[k] - p_body),
+                    r_body.T @ r_feet[k],
+                    side,
+                    clamp=True,
+                )
             except ValueError:  # hip below ankle etc.: keep the pattern's angles
-                q[6 * j:6 * j + 6] = q_d[6 * j:6 * j + 6]
+                q[6 * j : 6 * j + 6] = q_d[6 * j : 6 * j + 6]
                 sat = True
         return q, sat
 
 
-def make_stabilizer(robot: RobotDescription, pattern: RunningPattern, *,
-                    landing: FootLandingController | None = None,
-                    design_relative_impact: bool = False, **kw: Any) -> RunningStabilizer:
+def make_stabilizer(
+    robot: RobotDescription,
+    pattern: RunningPattern,
+    *,
+    landing: FootLandingController | None = None,
+    design_relative_impact: bool = False,
+    **kw: Any,
+) -> RunningStabilizer:
     """A :class:`RunningStabilizer` with :func:`stabilizer_params` (gains and flags in kw);
     ``design_relative_impact`` puts a :class:`DesignRelativeAbsorber` in the landing slot."""
     prm = stabilizer_params(robot, pattern, **kw)

@@ -29,8 +29,17 @@ from bipedlab.experiments._running_controller import (
 from bipedlab.patterns.running import PHASE_CODES, RunningPattern, RunningPatternParams
 from bipedlab.robots import RobotDescription
 
-__all__ = ["GAINS", "IMPACT", "TASK_METRICS", "TASK_PARAMS", "TIMING", "TrialResult",
-           "closed_loop_settings", "run_trial", "running_trial"]
+__all__ = [
+    "GAINS",
+    "IMPACT",
+    "TASK_METRICS",
+    "TASK_PARAMS",
+    "TIMING",
+    "TrialResult",
+    "closed_loop_settings",
+    "run_trial",
+    "running_trial",
+]
 
 G = 9.81
 _FLIGHT = PHASE_CODES.index(RunPhase.FLIGHT)
@@ -59,11 +68,18 @@ def _flights(t: np.ndarray, fz_true: np.ndarray) -> list[tuple[float, float]]:
     return [(float(t[a]), float(t[b] - t[a] + dt)) for a, b in zip(s, e, strict=True)]
 
 
-def run_trial(pattern_params: RunningPatternParams, realism: RunningRealism, *,
-              closed_loop: bool = True, flags: dict[str, bool] | None = None,
-              landing: FootLandingController | None = None, video_path: Path | None = None,
-              max_time_s: float | None = None, pattern: RunningPattern | None = None,
-              controller: dict[str, Any] | None = None) -> TrialResult:
+def run_trial(
+    pattern_params: RunningPatternParams,
+    realism: RunningRealism,
+    *,
+    closed_loop: bool = True,
+    flags: dict[str, bool] | None = None,
+    landing: FootLandingController | None = None,
+    video_path: Path | None = None,
+    max_time_s: float | None = None,
+    pattern: RunningPattern | None = None,
+    controller: dict[str, Any] | None = None,
+) -> TrialResult:
     """Simulate one run.
 
     Args:
@@ -88,8 +104,10 @@ def run_trial(pattern_params: RunningPatternParams, realism: RunningRealism, *,
     pat = pattern if pattern is not None else build_pattern(pattern_params, model)
     stab = make_stabilizer(robot, pat, landing=landing, **(flags or {})) if closed_loop else None
     ctrl = RunningController(robot, pat, stab, **(controller or {}))
-    sim = Simulator(robot, SimOptions(noise=realism.noise, seed=realism.seed,
-                                      servo_delay_s=realism.servo_delay_s))
+    sim = Simulator(
+        robot,
+        SimOptions(noise=realism.noise, seed=realism.seed, servo_delay_s=realism.servo_delay_s),
+    )
     obs = sim.reset(pat.q[0], settle_s=SETTLE_S, base_xy=tuple(pat.body_pos[0, :2]))
     # the pattern clock may be held (touchdown event): run until the pattern has been played
     n_max = int(round((max_time_s if max_time_s is not None else 1e9) / pat.dt))
@@ -163,8 +181,9 @@ def run_trial(pattern_params: RunningPatternParams, realism: RunningRealism, *,
         pattern_time_s=round(tp_end, 3),
         max_pitch_error_deg=round(float(rp_err[:, 1].max()), 3) if len(rp_err) else 0.0,
         max_roll_error_deg=round(float(rp_err[:, 0].max()), 3) if len(rp_err) else 0.0,
-        max_pitch_error_true_deg=round(float(np.degrees(np.abs(np.asarray(rpy_true)[:, 1])).max()),
-                                       3),
+        max_pitch_error_true_deg=round(
+            float(np.degrees(np.abs(np.asarray(rpy_true)[:, 1])).max()), 3
+        ),
         max_lip_error_m=round(float(lip.max()), 4) if len(lip) else 0.0,
         impact_peak_N=round(peak, 1),
         impact_peak_over_weight=round(peak / weight, 3),
@@ -194,8 +213,9 @@ TIMING: dict[str, bool] = {"touchdown_event": True}
 IMPACT: dict[str, bool] = {"design_relative_impact": True}
 
 
-def closed_loop_settings(robot: RobotDescription, pattern: RunningPattern
-                         ) -> tuple[dict[str, Any], dict[str, Any]]:
+def closed_loop_settings(
+    robot: RobotDescription, pattern: RunningPattern
+) -> tuple[dict[str, Any], dict[str, Any]]:
     """The stabiliser flags and :class:`RunningController` keywords of ``bipedlab reproduce
     running``'s closed loop for ``robot`` (the simulated one) and ``pattern``: seed 001's full
     stabiliser with :data:`GAINS`, the design-relative impact absorber, the touchdown event and
@@ -212,17 +232,34 @@ def closed_loop_settings(robot: RobotDescription, pattern: RunningPattern
 _TASK_ONLY = ("speed", "noise_seed", "closed_loop", "momentum_iterations")
 #: RunningPatternParams fields a trial may not set (``mass`` is the pattern model's)
 _PATTERN_SKIP = ("mass",)
-_PATTERN_FIELDS = tuple(f.name for f in dataclasses.fields(RunningPatternParams)
-                        if f.name not in _PATTERN_SKIP and f.name != "speed")
+_PATTERN_FIELDS = tuple(
+    f.name
+    for f in dataclasses.fields(RunningPatternParams)
+    if f.name not in _PATTERN_SKIP and f.name != "speed"
+)
 _REALISM_FIELDS = tuple(f.name for f in dataclasses.fields(RunningRealism) if f.name != "seed")
 #: every parameter name :func:`running_trial` accepts
 TASK_PARAMS: tuple[str, ...] = (*_TASK_ONLY, *_PATTERN_FIELDS, *_REALISM_FIELDS)
 #: metrics a sweep row carries (all of :func:`run_trial`'s scalars)
 TASK_METRICS: tuple[str, ...] = (
-    "fell", "time_to_fall_s", "steps", "flights_measured", "speed_mps", "designed_speed_mps",
-    "flight_time_s_mean", "pattern_time_s", "max_pitch_error_deg", "max_roll_error_deg",
-    "max_pitch_error_true_deg", "max_lip_error_m", "impact_peak_N", "impact_peak_over_weight",
-    "sim_time_s", "wall_time_s", "ik_fallbacks")
+    "fell",
+    "time_to_fall_s",
+    "steps",
+    "flights_measured",
+    "speed_mps",
+    "designed_speed_mps",
+    "flight_time_s_mean",
+    "pattern_time_s",
+    "max_pitch_error_deg",
+    "max_roll_error_deg",
+    "max_pitch_error_true_deg",
+    "max_lip_error_m",
+    "impact_peak_N",
+    "impact_peak_over_weight",
+    "sim_time_s",
+    "wall_time_s",
+    "ik_fallbacks",
+)
 
 
 def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
@@ -262,7 +299,7 @@ def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
         raise ParameterError("params", f"names among {', '.join(TASK_PARAMS)}", unknown[0])
     if "speed" not in params:
         raise ParameterError("speed", "a designed speed in [0, 2] m/s", None)
-    noise_seed = params.get("noise_seed", int(seed) % (2 ** 31))
+    noise_seed = params.get("noise_seed", int(seed) % (2**31))
     if isinstance(noise_seed, bool) or not isinstance(noise_seed, int | np.integer):
         raise ParameterError("noise_seed", "an integer >= 0", noise_seed)
     momentum = params.get("momentum_iterations", MOMENTUM_ITERATIONS)
@@ -272,9 +309,11 @@ def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     if not isinstance(closed, bool):
         raise ParameterError("closed_loop", "true or false", closed)
     pp = RunningPatternParams.from_seed001(
-        speed=float(params["speed"]), **{k: params[k] for k in _PATTERN_FIELDS if k in params})
-    real = RunningRealism(seed=int(noise_seed),
-                          **{k: params[k] for k in _REALISM_FIELDS if k in params})
+        speed=float(params["speed"]), **{k: params[k] for k in _PATTERN_FIELDS if k in params}
+    )
+    real = RunningRealism(
+        seed=int(noise_seed), **{k: params[k] for k in _REALISM_FIELDS if k in params}
+    )
     robot = sim_robot(real)
     pat = build_pattern(pp, pattern_model(robot, real), momentum_iterations=int(momentum))
     if closed:
@@ -290,6 +329,9 @@ def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     m["ran_all_steps"] = m["steps"] == m["steps_designed"]
     if m["fell"]:
         when = "while stopping" if m["ran_all_steps"] else "while running"
-        return {"status": "fell", "metrics": m,
-                "message": f"fell {when} at {m['time_to_fall_s']} s after {m['steps']} steps"}
+        return {
+            "status": "fell",
+            "metrics": m,
+            "message": f"fell {when} at {m['time_to_fall_s']} s after {m['steps']} steps",
+        }
     return {"status": "ok", "metrics": m, "message": f"{m['steps']} steps, {m['speed_mps']} m/s"}

@@ -67,29 +67,50 @@ DISTURBED_GROUND_ERROR_M = 0.003
 
 #: The per-controller keys of metrics.json asked for by the issue.
 METRIC_KEYS: tuple[str, ...] = (
-    "peak_force_N", "peak_force_over_weight", "double_contacts", "min_energy_J",
-    "passivity_restore_samples_max", "zmp_dev_rms_m", "zmp_dev_max_m", "fell", "distance_m",
+    "peak_force_N",
+    "peak_force_over_weight",
+    "double_contacts",
+    "min_energy_J",
+    "passivity_restore_samples_max",
+    "zmp_dev_rms_m",
+    "zmp_dev_max_m",
+    "fell",
+    "distance_m",
 )
 
 #: Seed 000's reported numbers (Sec. V-B); None where the seed gives no number.
 PAPER: dict[str, dict[str, Any]] = {
-    "none": {"peak_force_N": 62.84, "peak_force_over_weight": 1.21, "double_contacts": "yes",
-             "fell": False},
-    "damping": {"peak_force_N": 20.45, "double_contacts": None, "fell": False,
-                "energy": "still active (negative)"},
-    "popc": {"peak_force_N": None, "double_contacts": "none",
-             "min_energy": "10-100x smaller in magnitude than none and damping",
-             "passivity_restore_samples_max": 5, "fell": False},
+    "none": {
+        "peak_force_N": 62.84,
+        "peak_force_over_weight": 1.21,
+        "double_contacts": "yes",
+        "fell": False,
+    },
+    "damping": {
+        "peak_force_N": 20.45,
+        "double_contacts": None,
+        "fell": False,
+        "energy": "still active (negative)",
+    },
+    "popc": {
+        "peak_force_N": None,
+        "double_contacts": "none",
+        "min_energy": "10-100x smaller in magnitude than none and damping",
+        "passivity_restore_samples_max": 5,
+        "fell": False,
+    },
 }
 
 _N_STEPS_FULL = 12  # 1 s standing + 12 x 0.75 s = 9 s of walking (>= 7 s), 2 s analysis offset
 _N_STEPS_QUICK = 5  # 3.75 s of walking: four landings after the 2 s analysis offset
 
 
-
-
-def run_controllers(base: LandingScenario, *, controllers: tuple[str, ...] = CONTROLLERS,
-                    video_dir: Path | None = None) -> dict[str, TrialResult]:
+def run_controllers(
+    base: LandingScenario,
+    *,
+    controllers: tuple[str, ...] = CONTROLLERS,
+    video_dir: Path | None = None,
+) -> dict[str, TrialResult]:
     """Run ``base`` once per landing controller (same seed, same disturbance)."""
     import dataclasses
 
@@ -101,9 +122,13 @@ def run_controllers(base: LandingScenario, *, controllers: tuple[str, ...] = CON
     return out
 
 
-def tune_damping(base: LandingScenario, *, v_grid: tuple[float, ...] = (0.01, 0.03, 0.15),
-                 omega_grid: tuple[float, ...] = (8.0, 32.0),
-                 sigma_on_grid: tuple[float, ...] = (0.4, 0.8, 1.2)) -> dict[str, Any]:
+def tune_damping(
+    base: LandingScenario,
+    *,
+    v_grid: tuple[float, ...] = (0.01, 0.03, 0.15),
+    omega_grid: tuple[float, ...] = (8.0, 32.0),
+    sigma_on_grid: tuple[float, ...] = (0.4, 0.8, 1.2),
+) -> dict[str, Any]:
     """A fair damping baseline: grid search of v [m/s], omega [1/s] and the switch level
     sigma_on (fraction of the weight) at ``base``.
 
@@ -115,14 +140,23 @@ def tune_damping(base: LandingScenario, *, v_grid: tuple[float, ...] = (0.01, 0.
 
     rows = []
     for v, w, son in itertools.product(v_grid, omega_grid, sigma_on_grid):
-        sc = dataclasses.replace(base, controller="damping", damping_v_mps=v,
-                                 damping_omega_per_s=w, damping_sigma_on=son)
+        sc = dataclasses.replace(
+            base, controller="damping", damping_v_mps=v, damping_omega_per_s=w, damping_sigma_on=son
+        )
         m = run_trial(sc).metrics
-        rows.append({"v_mps": v, "omega_per_s": w, "sigma_on": son, "fell": m["fell"],
-                     "peak_force_N": m["peak_force_N"],
-                     "double_contacts": m["double_contacts"],
-                     "min_energy_J": m["min_energy_J"],
-                     "zmp_dev_rms_m": m["zmp_dev_rms_m"], "distance_m": m["distance_m"]})
+        rows.append(
+            {
+                "v_mps": v,
+                "omega_per_s": w,
+                "sigma_on": son,
+                "fell": m["fell"],
+                "peak_force_N": m["peak_force_N"],
+                "double_contacts": m["double_contacts"],
+                "min_energy_J": m["min_energy_J"],
+                "zmp_dev_rms_m": m["zmp_dev_rms_m"],
+                "distance_m": m["distance_m"],
+            }
+        )
 
     def score(row: dict[str, Any]) -> tuple:
         p = row["peak_force_N"]
@@ -150,15 +184,18 @@ def _claims(ours: dict[str, dict[str, Any]]) -> dict[str, Any]:
         out["popc_peak_below_damping"] = p["peak_force_N"] < d["peak_force_N"]
     out["popc_no_double_contacts"] = p["double_contacts"] == 0
     if finite(p["min_energy_J"], n["min_energy_J"]):
-        out["popc_energy_10x_smaller_than_none"] = (
-            abs(p["min_energy_J"]) * 10 <= abs(n["min_energy_J"]))
+        out["popc_energy_10x_smaller_than_none"] = abs(p["min_energy_J"]) * 10 <= abs(
+            n["min_energy_J"]
+        )
     if finite(p["min_energy_J"], d["min_energy_J"]):
-        out["popc_energy_10x_smaller_than_damping"] = (
-            abs(p["min_energy_J"]) * 10 <= abs(d["min_energy_J"]))
+        out["popc_energy_10x_smaller_than_damping"] = abs(p["min_energy_J"]) * 10 <= abs(
+            d["min_energy_J"]
+        )
     out["popc_passive_within_5_samples"] = p["passivity_restore_samples_max"] <= 5
     if finite(p["zmp_dev_rms_m"], n["zmp_dev_rms_m"], d["zmp_dev_rms_m"]):
-        out["popc_zmp_dev_smallest"] = p["zmp_dev_rms_m"] < min(n["zmp_dev_rms_m"],
-                                                                d["zmp_dev_rms_m"])
+        out["popc_zmp_dev_smallest"] = p["zmp_dev_rms_m"] < min(
+            n["zmp_dev_rms_m"], d["zmp_dev_rms_m"]
+        )
     out["popc_no_fall"] = not p["fell"]
     return out
 
@@ -184,16 +221,25 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
     video_dir = None if quick else out
     results = run_controllers(base, video_dir=video_dir)
     t_end = float(results["none"].df["t"].iloc[-1])
-    files = write_figures(results, out, robot=get_robot("hansaram7"),
-                          t0=base.analysis_start_s, t1=min(t_end, base.analysis_start_s + 5.0))
+    files = write_figures(
+        results,
+        out,
+        robot=get_robot("hansaram7"),
+        t0=base.analysis_start_s,
+        t1=min(t_end, base.analysis_start_s + 5.0),
+    )
     for c, r in results.items():
         r.df.to_parquet(out / f"log_{c}.parquet", index=False)
     metrics: dict[str, Any] = {c: r.metrics for c, r in results.items()}
     ours = {c: _summary_row(r.metrics) for c, r in results.items()}
     summary: dict[str, Any] = {
-        "scenario": {"ground_error_m": base.ground_error_m, "n_steps": n_steps,
-                     "control_period_s": base.control_period_s, "seed": base.seed,
-                     "quick": quick},
+        "scenario": {
+            "ground_error_m": base.ground_error_m,
+            "n_steps": n_steps,
+            "control_period_s": base.control_period_s,
+            "seed": base.seed,
+            "quick": quick,
+        },
         "ours": ours,
         "paper": PAPER,
         "claims": _claims(ours),
@@ -203,18 +249,23 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
 
         dist = dataclasses.replace(base, ground_error_m=DISTURBED_GROUND_ERROR_M)
         dres = run_controllers(dist)
-        metrics["disturbed"] = {"ground_error_m": DISTURBED_GROUND_ERROR_M,
-                                **{c: r.metrics for c, r in dres.items()}}
+        metrics["disturbed"] = {
+            "ground_error_m": DISTURBED_GROUND_ERROR_M,
+            **{c: r.metrics for c, r in dres.items()},
+        }
         summary["disturbed"] = {c: _summary_row(r.metrics) for c, r in dres.items()}
         tuned = tune_damping(base)
         metrics["damping_tuning"] = tuned
         summary["damping_tuned"] = tuned["best"]
         rob = robustness(out, progress=True)
         metrics["robustness"] = {
-            "tuned_damping": rob["tuning"]["best"], "steps": rob["steps"],
-            "repeats": rob["repeats"], "wall_time_s": rob["wall_time_s"],
+            "tuned_damping": rob["tuning"]["best"],
+            "steps": rob["steps"],
+            "repeats": rob["repeats"],
+            "wall_time_s": rob["wall_time_s"],
             "maps": {k: v["controllers"] for k, v in rob["maps"].items()},
-            "details": "robustness.json"}
+            "details": "robustness.json",
+        }
         summary["robustness"] = metrics["robustness"]
     videos = [str(r.video_path) for r in results.values() if r.video_path is not None]
     summary["video"] = videos or "skipped (quick run or no OpenGL backend)"
@@ -223,11 +274,27 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
     return _clean(summary)
 
 
-_TASK_PARAMS = ("controller", "ground_error_m", "ground_height_error", "leg_length_diff_m",
-                "speed_factor", "speed", "fsr_noise_N", "control_period_s", "steps", "noise",
-                "damping_v_mps", "damping_omega_per_s", "damping_sigma_on", "servo_delay_s",
-                "robot", "walker_feedback", "tuned_v_mps", "tuned_omega_per_s",
-                "tuned_sigma_on")
+_TASK_PARAMS = (
+    "controller",
+    "ground_error_m",
+    "ground_height_error",
+    "leg_length_diff_m",
+    "speed_factor",
+    "speed",
+    "fsr_noise_N",
+    "control_period_s",
+    "steps",
+    "noise",
+    "damping_v_mps",
+    "damping_omega_per_s",
+    "damping_sigma_on",
+    "servo_delay_s",
+    "robot",
+    "walker_feedback",
+    "tuned_v_mps",
+    "tuned_omega_per_s",
+    "tuned_sigma_on",
+)
 
 #: Controller names the sweep task accepts: the scenario's three plus ``damping_tuned``, the
 #: damping controller of eq. (12) with the ``tuned_*`` parameters (found by a search at the
@@ -259,21 +326,30 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     if params.get("robot", "hansaram7") != "hansaram7":
         raise ParameterError("robot", "'hansaram7' (seed 000's robot)", params.get("robot"))
     if "ground_error_m" in params and "ground_height_error" in params:
-        raise ParameterError("ground_height_error", "not together with ground_error_m",
-                             params["ground_height_error"])
+        raise ParameterError(
+            "ground_height_error", "not together with ground_error_m", params["ground_height_error"]
+        )
     controller = str(params.get("controller", "none"))
     if controller not in TASK_CONTROLLERS:
         raise ParameterError("controller", f"one of {', '.join(TASK_CONTROLLERS)}", controller)
-    damping = {k: params.get(k) for k in
-               ("damping_v_mps", "damping_omega_per_s", "damping_sigma_on")}
+    damping = {
+        k: params.get(k) for k in ("damping_v_mps", "damping_omega_per_s", "damping_sigma_on")
+    }
     if controller == "damping_tuned":
         missing = [k for k in _TUNED_KEYS if params.get(k) is None]
         if missing:
-            raise ParameterError(missing[0], "a number (controller 'damping_tuned' needs "
-                                 "tuned_v_mps, tuned_omega_per_s and tuned_sigma_on)", None)
+            raise ParameterError(
+                missing[0],
+                "a number (controller 'damping_tuned' needs "
+                "tuned_v_mps, tuned_omega_per_s and tuned_sigma_on)",
+                None,
+            )
         if any(params.get(k) is not None for k in damping):
-            raise ParameterError("damping_v_mps", "not given with controller 'damping_tuned' "
-                                 "(it takes the tuned_* parameters)", params.get("damping_v_mps"))
+            raise ParameterError(
+                "damping_v_mps",
+                "not given with controller 'damping_tuned' (it takes the tuned_* parameters)",
+                params.get("damping_v_mps"),
+            )
         damping = dict(zip(damping, (params[k] for k in _TUNED_KEYS), strict=True))
         controller = "damping"
     speed_factor = float(params.get("speed_factor", 1.0))
@@ -281,27 +357,38 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
         speed_factor = float(params["speed"]) / scaled_plan(1).speed
     sc = LandingScenario(
         controller=controller,
-        ground_error_m=float(params.get("ground_error_m", params.get("ground_height_error",
-                                                                     0.0))),
+        ground_error_m=float(params.get("ground_error_m", params.get("ground_height_error", 0.0))),
         leg_length_diff_m=float(params.get("leg_length_diff_m", 0.0)),
         n_steps=int(params.get("steps", 8)),
         speed_factor=speed_factor,
         control_period_s=float(params.get("control_period_s", 0.005)),
         fsr_noise_N=float(params.get("fsr_noise_N", 0.3)),
         noise=bool(params.get("noise", True)),
-        seed=int(seed) % (2 ** 31),
+        seed=int(seed) % (2**31),
         servo_delay_s=float(params.get("servo_delay_s", 0.0)),
-        damping_v_mps=(None if damping["damping_v_mps"] is None
-                       else float(damping["damping_v_mps"])),
-        damping_omega_per_s=(None if damping["damping_omega_per_s"] is None
-                             else float(damping["damping_omega_per_s"])),
-        damping_sigma_on=(None if damping["damping_sigma_on"] is None
-                          else float(damping["damping_sigma_on"])),
+        damping_v_mps=(
+            None if damping["damping_v_mps"] is None else float(damping["damping_v_mps"])
+        ),
+        damping_omega_per_s=(
+            None
+            if damping["damping_omega_per_s"] is None
+            else float(damping["damping_omega_per_s"])
+        ),
+        damping_sigma_on=(
+            None if damping["damping_sigma_on"] is None else float(damping["damping_sigma_on"])
+        ),
         walker_feedback=bool(params.get("walker_feedback", True)),
     )
     r = run_trial(sc)
-    keep = (*METRIC_KEYS, "peak_force_any_N", "peak_force_50ms_N", "landings",
-            "true_touchdowns", "passivity_restored_all", "sim_time_s")
+    keep = (
+        *METRIC_KEYS,
+        "peak_force_any_N",
+        "peak_force_50ms_N",
+        "landings",
+        "true_touchdowns",
+        "passivity_restored_all",
+        "sim_time_s",
+    )
     metrics = {k: _clean(r.metrics.get(k)) for k in keep}
     return {"status": r.status, "metrics": metrics, "message": r.message}
 
@@ -312,6 +399,11 @@ def register_sweep_task() -> None:
     sweep engine's owner's call, see docs/landing_experiment.md)."""
     from bipedlab.sweep import register_task
 
-    register_task("landing_trial", landing_trial,
-                  description="seed 000 landing: one hansaram7 walk with a landing controller",
-                  params=_TASK_PARAMS, required=("controller",), replace=True)
+    register_task(
+        "landing_trial",
+        landing_trial,
+        description="seed 000 landing: one hansaram7 walk with a landing controller",
+        params=_TASK_PARAMS,
+        required=("controller",),
+        replace=True,
+    )

@@ -45,8 +45,16 @@ from bipedlab.experiments._running_trial import (
 )
 from bipedlab.patterns.running import RunningPatternParams
 
-__all__ = ["SEED001", "SPEED_GRID", "SPEED_SEEDS", "SPEED_STEPS", "run", "speed_config",
-           "speed_curve", "speed_table"]
+__all__ = [
+    "SEED001",
+    "SPEED_GRID",
+    "SPEED_SEEDS",
+    "SPEED_STEPS",
+    "run",
+    "speed_config",
+    "speed_curve",
+    "speed_table",
+]
 
 #: seed 001's reported numbers (Sec. VI, Figs. 11-12).
 SEED001: dict[str, Any] = {
@@ -62,9 +70,18 @@ SEED001: dict[str, Any] = {
     "open_loop": "lost balance and turned over",
 }
 
-_KEYS = ("fell", "time_to_fall_s", "steps", "speed_mps", "flight_time_s_mean",
-         "max_pitch_error_deg", "max_roll_error_deg", "max_lip_error_m", "impact_peak_N",
-         "impact_peak_over_weight")
+_KEYS = (
+    "fell",
+    "time_to_fall_s",
+    "steps",
+    "speed_mps",
+    "flight_time_s_mean",
+    "max_pitch_error_deg",
+    "max_roll_error_deg",
+    "max_lip_error_m",
+    "impact_peak_N",
+    "impact_peak_over_weight",
+)
 _ABLATE = ("posture_on", "lip_on", "foot_torque_on", "impact_on", "force_difference_on")
 
 
@@ -147,18 +164,21 @@ def speed_config(*, quick: bool = False) -> dict[str, Any]:
     Args:
         quick: a smoke test instead: designed 0.15 and 0.25 m/s, noise seed 0, 3 supports.
     """
-    speeds, seeds, steps = ((0.15, 0.25), (0,), 3) if quick else (SPEED_GRID, SPEED_SEEDS,
-                                                                   SPEED_STEPS)
+    speeds, seeds, steps = (
+        ((0.15, 0.25), (0,), 3) if quick else (SPEED_GRID, SPEED_SEEDS, SPEED_STEPS)
+    )
     return {
         "name": "running_speed_quick" if quick else "running_speed",
         "task": "running_trial",
         "seed": 0,
         "repeats": 1,
         "description": "HRP-2LR closed loop (bipedlab reproduce running): highest stable "
-                       "designed running speed (seed 001 future work)",
+        "designed running speed (seed 001 future work)",
         "fixed": {"n_steps": steps},
-        "design": {"kind": "grid", "params": {"speed": {"values": list(speeds)},
-                                              "noise_seed": {"values": list(seeds)}}},
+        "design": {
+            "kind": "grid",
+            "params": {"speed": {"values": list(speeds)}, "noise_seed": {"values": list(seeds)}},
+        },
     }
 
 
@@ -187,27 +207,33 @@ def speed_table(df: Any) -> list[dict[str, Any]]:
             x = d.loc[sel, f"metric.{col}"].astype(float)
             return _fin(getattr(x, fn)()) if len(x) else None
 
-        rows.append({
-            "designed_speed_mps": float(v),
-            "trials": len(d), "ran": int(ok.sum()), "fell": int(fell.sum()),
-            "fell_stopping": int((fell & all_steps).sum()), "errors": int((~done).sum()),
-            "success_rate": round(float(ok.sum()) / len(d), 4),
-            "all_steps_rate": round(float(all_steps.sum()) / len(d), 4),
-            "achieved_speed_mps_mean": stat("speed_mps", all_steps, "mean"),
-            "achieved_speed_mps_min": stat("speed_mps", all_steps, "min"),
-            "achieved_speed_mps_max": stat("speed_mps", all_steps, "max"),
-            "achieved_speed_mps_mean_all": stat("speed_mps", done, "mean"),
-            "impact_peak_N_mean": stat("impact_peak_N", ok, "mean"),
-            "impact_peak_N_max": stat("impact_peak_N", ok, "max"),
-            "flight_time_s_mean": stat("flight_time_s_mean", ok, "mean"),
-            "steps_mean": stat("steps", ok, "mean"),
-            "time_to_fall_s_min": stat("time_to_fall_s", fell, "min"),
-        })
+        rows.append(
+            {
+                "designed_speed_mps": float(v),
+                "trials": len(d),
+                "ran": int(ok.sum()),
+                "fell": int(fell.sum()),
+                "fell_stopping": int((fell & all_steps).sum()),
+                "errors": int((~done).sum()),
+                "success_rate": round(float(ok.sum()) / len(d), 4),
+                "all_steps_rate": round(float(all_steps.sum()) / len(d), 4),
+                "achieved_speed_mps_mean": stat("speed_mps", all_steps, "mean"),
+                "achieved_speed_mps_min": stat("speed_mps", all_steps, "min"),
+                "achieved_speed_mps_max": stat("speed_mps", all_steps, "max"),
+                "achieved_speed_mps_mean_all": stat("speed_mps", done, "mean"),
+                "impact_peak_N_mean": stat("impact_peak_N", ok, "mean"),
+                "impact_peak_N_max": stat("impact_peak_N", ok, "max"),
+                "flight_time_s_mean": stat("flight_time_s_mean", ok, "mean"),
+                "steps_mean": stat("steps", ok, "mean"),
+                "time_to_fall_s_min": stat("time_to_fall_s", fell, "min"),
+            }
+        )
     return rows
 
 
-def _draw_speed(df: Any, table: list[dict[str, Any]], highest: float | None, path: Path,
-                title: str) -> None:
+def _draw_speed(
+    df: Any, table: list[dict[str, Any]], highest: float | None, path: Path, title: str
+) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -216,27 +242,56 @@ def _draw_speed(df: Any, table: list[dict[str, Any]], highest: float | None, pat
     v = np.array([r["designed_speed_mps"] for r in table])
     fig, ax = plt.subplots(3, 1, figsize=(7, 8.5), sharex=True)
     ax[0].plot(v, [r["success_rate"] for r in table], "o-", label="no fall")
-    ax[0].plot(v, [r["all_steps_rate"] for r in table], "s--", ms=4,
-               label="every running step (falls while stopping included)")
+    ax[0].plot(
+        v,
+        [r["all_steps_rate"] for r in table],
+        "s--",
+        ms=4,
+        label="every running step (falls while stopping included)",
+    )
     ax[0].set_ylabel("fraction of seeds")
     ax[0].set_ylim(-0.05, 1.05)
     ax[0].legend(fontsize=7, loc="lower left")
     ok, fell = df["status"] == "ok", df["status"] == "fell"
     stop = fell & df["metric.ran_all_steps"].fillna(False).astype(bool)
-    for a, col, mean, lab in ((ax[1], "speed_mps", "achieved_speed_mps_mean",
-                               "mean over trials with every running step"),
-                              (ax[2], "impact_peak_N", "impact_peak_N_mean",
-                               "mean over trials without a fall")):
-        a.plot(df.loc[ok, "param.speed"], df.loc[ok, f"metric.{col}"], "o", ms=4, alpha=0.5,
-               label="trial, no fall")
-        a.plot(df.loc[stop, "param.speed"], df.loc[stop, f"metric.{col}"], "^", ms=5,
-               color="C1", label="trial, fell while stopping")
-        a.plot(df.loc[fell & ~stop, "param.speed"], df.loc[fell & ~stop, f"metric.{col}"],
-               "x", ms=5, color="C3", label="trial, fell while running (up to the fall)")
+    for a, col, mean, lab in (
+        (ax[1], "speed_mps", "achieved_speed_mps_mean", "mean over trials with every running step"),
+        (ax[2], "impact_peak_N", "impact_peak_N_mean", "mean over trials without a fall"),
+    ):
+        a.plot(
+            df.loc[ok, "param.speed"],
+            df.loc[ok, f"metric.{col}"],
+            "o",
+            ms=4,
+            alpha=0.5,
+            label="trial, no fall",
+        )
+        a.plot(
+            df.loc[stop, "param.speed"],
+            df.loc[stop, f"metric.{col}"],
+            "^",
+            ms=5,
+            color="C1",
+            label="trial, fell while stopping",
+        )
+        a.plot(
+            df.loc[fell & ~stop, "param.speed"],
+            df.loc[fell & ~stop, f"metric.{col}"],
+            "x",
+            ms=5,
+            color="C3",
+            label="trial, fell while running (up to the fall)",
+        )
         a.plot(v, [np.nan if r[mean] is None else r[mean] for r in table], "k-", label=lab)
     ax[1].plot(v, v, ":", color="0.5", label="achieved = designed")
-    ax[1].plot([SEED001["designed_speed_mps"]], [SEED001["speed_mps"]], "*", ms=12,
-               color="C2", label="seed 001 (HRP-2LR)")
+    ax[1].plot(
+        [SEED001["designed_speed_mps"]],
+        [SEED001["speed_mps"]],
+        "*",
+        ms=12,
+        color="C2",
+        label="seed 001 (HRP-2LR)",
+    )
     ax[1].set_ylabel("achieved speed [m/s]")
     ax[2].axhline(SEED001["impact_peak_N"], ls=":", color="C2", label="seed 001 (~1000 N)")
     ax[2].set_ylabel("impact peak [N]")
@@ -248,15 +303,19 @@ def _draw_speed(df: Any, table: list[dict[str, Any]], highest: float | None, pat
     for a in ax[1:]:
         a.legend(fontsize=7, loc="upper left")
     hs = "none" if highest is None else f"{highest:g} m/s"
-    ax[0].set_title(f"{title}\nhighest designed speed at which every seed makes every running "
-                    f"step: {hs} (dashed)", fontsize=9)
+    ax[0].set_title(
+        f"{title}\nhighest designed speed at which every seed makes every running "
+        f"step: {hs} (dashed)",
+        fontsize=9,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def speed_curve(out_dir: str | Path, *, quick: bool = False, workers: int | None = None,
-                progress: bool = False) -> dict[str, Any]:
+def speed_curve(
+    out_dir: str | Path, *, quick: bool = False, workers: int | None = None, progress: bool = False
+) -> dict[str, Any]:
     """The highest stable speed of the stabilised robot (seed 001's future work), as a curve
     over the designed speed.
 
@@ -291,9 +350,16 @@ def speed_curve(out_dir: str | Path, *, quick: bool = False, workers: int | None
     sweep_dir = out / "sweeps" / ("speed_quick" if quick else "speed")
     t0 = time.perf_counter()
     s = run_sweep(cfg, out=sweep_dir, workers=workers, progress=progress)
-    info = {"out": str(sweep_dir), "tasks": s.total, "skipped": s.skipped, "done": s.done,
-            "failed": s.failed, "by_status": dict(s.by_status), "workers": s.workers,
-            "wall_time_s": round(time.perf_counter() - t0, 2)}
+    info = {
+        "out": str(sweep_dir),
+        "tasks": s.total,
+        "skipped": s.skipped,
+        "done": s.done,
+        "failed": s.failed,
+        "by_status": dict(s.by_status),
+        "workers": s.workers,
+        "wall_time_s": round(time.perf_counter() - t0, 2),
+    }
     df = load_results(sweep_dir)
     table = speed_table(df)
     stable = [r for r in table if r["success_rate"] == 1.0]
@@ -303,23 +369,39 @@ def speed_curve(out_dir: str | Path, *, quick: bool = False, workers: int | None
         if r["success_rate"] < 1.0:
             break
         up_to = r["designed_speed_mps"]
-    fastest = max((r["achieved_speed_mps_mean"] for r in stable
-                   if r["achieved_speed_mps_mean"] is not None), default=None)
+    fastest = max(
+        (r["achieved_speed_mps_mean"] for r in stable if r["achieved_speed_mps_mean"] is not None),
+        default=None,
+    )
     running = [r for r in table if r["all_steps_rate"] == 1.0]
     highest_run = max((r["designed_speed_mps"] for r in running), default=None)
-    fastest_run = max((r["achieved_speed_mps_mean"] for r in running
-                       if r["achieved_speed_mps_mean"] is not None), default=None)
+    fastest_run = max(
+        (r["achieved_speed_mps_mean"] for r in running if r["achieved_speed_mps_mean"] is not None),
+        default=None,
+    )
     tag = "_quick" if quick else ""
     fig = f"speed_curve{tag}.png"
-    _draw_speed(df, table, highest_run, out / fig,
-                f"HRP-2LR closed loop, {cfg['fixed']['n_steps']} supports, "
-                f"{len(cfg['design']['params']['noise_seed']['values'])} noise seeds per speed")
-    res = {"table": table, "highest_stable_designed_mps": highest, "stable_up_to_mps": up_to,
-           "fastest_achieved_mps": fastest,
-           "highest_all_steps_designed_mps": highest_run,
-           "fastest_achieved_all_steps_mps": fastest_run, "n_steps": cfg["fixed"]["n_steps"],
-           "noise_seeds": cfg["design"]["params"]["noise_seed"]["values"], "sweep": info,
-           "figure": fig, "json": f"speed_curve{tag}.json"}
+    _draw_speed(
+        df,
+        table,
+        highest_run,
+        out / fig,
+        f"HRP-2LR closed loop, {cfg['fixed']['n_steps']} supports, "
+        f"{len(cfg['design']['params']['noise_seed']['values'])} noise seeds per speed",
+    )
+    res = {
+        "table": table,
+        "highest_stable_designed_mps": highest,
+        "stable_up_to_mps": up_to,
+        "fastest_achieved_mps": fastest,
+        "highest_all_steps_designed_mps": highest_run,
+        "fastest_achieved_all_steps_mps": fastest_run,
+        "n_steps": cfg["fixed"]["n_steps"],
+        "noise_seeds": cfg["design"]["params"]["noise_seed"]["values"],
+        "sweep": info,
+        "figure": fig,
+        "json": f"speed_curve{tag}.json",
+    }
     (out / res["json"]).write_text(json.dumps(res, indent=2, default=float))
     return res
 
@@ -347,29 +429,48 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
     robot = sim_robot(real)
     # the closed loop; the sweep task running_trial runs the same (closed_loop_settings)
     flags, ctrl = closed_loop_settings(robot, ol.pattern)
-    cl = run_trial(pp, real, flags=flags, pattern=ol.pattern, controller=ctrl,
-                   video_path=None if quick else out / "closed_loop.mp4")
+    cl = run_trial(
+        pp,
+        real,
+        flags=flags,
+        pattern=ol.pattern,
+        controller=ctrl,
+        video_path=None if quick else out / "closed_loop.mp4",
+    )
     figures += _figures(out, "closed_loop", cl, "closed loop")
     seedcl = run_trial(pp, real, flags=dict(GAINS), pattern=ol.pattern)
     st_pp = RunningPatternParams.stepping_seed001(n_steps=n_steps)
     st_pat = build_pattern(st_pp, pattern_model(robot, real))
-    st = run_trial(st_pp, real, flags=flags, pattern=st_pat,
-                   controller=dict(TIMING, leg_stiffness=leg_stiffness(robot, st_pat)))
+    st = run_trial(
+        st_pp,
+        real,
+        flags=flags,
+        pattern=st_pat,
+        controller=dict(TIMING, leg_stiffness=leg_stiffness(robot, st_pat)),
+    )
     figures += _figures(out, "stepping", st, "stepping in place")
     # the momentum-compensated pattern (centroidal angular momentum ~ 0 by body roll/pitch)
     mom_pat = build_pattern(pp, pattern_model(robot, real), momentum_iterations=4)
     mom_ol = run_trial(pp, real, closed_loop=False, pattern=mom_pat)
-    mom_cl = run_trial(pp, real, flags=flags, pattern=mom_pat,
-                       controller=dict(TIMING, leg_stiffness=leg_stiffness(robot, mom_pat)))
+    mom_cl = run_trial(
+        pp,
+        real,
+        flags=flags,
+        pattern=mom_pat,
+        controller=dict(TIMING, leg_stiffness=leg_stiffness(robot, mom_pat)),
+    )
     ideal_real = RunningRealism.ideal()
     ideal = run_trial(pp, ideal_real, flags=flags, controller=ctrl)
     ablation = {}
     for flag in _ABLATE:
-        r = run_trial(pp, real, flags=dict(flags, **{flag: False}), pattern=ol.pattern,
-                      controller=ctrl)
+        r = run_trial(
+            pp, real, flags=dict(flags, **{flag: False}), pattern=ol.pattern, controller=ctrl
+        )
         ablation[flag.replace("_on", "") + "_off"] = {k: r.metrics[k] for k in _KEYS}
-    for name, kw in (("touchdown_event_off", dict(ctrl, touchdown_event=False)),
-                     ("leg_feedforward_off", dict(ctrl, leg_stiffness=None))):
+    for name, kw in (
+        ("touchdown_event_off", dict(ctrl, touchdown_event=False)),
+        ("leg_feedforward_off", dict(ctrl, leg_stiffness=None)),
+    ):
         r = run_trial(pp, real, flags=flags, pattern=ol.pattern, controller=kw)
         ablation[name] = {k: r.metrics[k] for k in _KEYS}
     r = run_trial(pp, real, flags=dict(GAINS), pattern=ol.pattern, controller=ctrl)
@@ -381,11 +482,11 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
     real_dt = 0.005  # HRP-2LR's control period (bipedlab.robots.hrp2lr)
     try:
         popc = PoPcFeet(PoPcParams.from_paper(dt=real_dt))
-        r = run_trial(pp, real, flags=dict(GAINS), landing=popc, pattern=ol.pattern,
-                      controller=ctrl)
+        r = run_trial(
+            pp, real, flags=dict(GAINS), landing=popc, pattern=ol.pattern, controller=ctrl
+        )
         popc_m: dict[str, Any] | None = {k: r.metrics[k] for k in _KEYS}
-        popc_note = ("PoPcParams.from_paper() is HanSaRam-VII's (seed 000); not rescaled to "
-                     "HRP-2LR")
+        popc_note = "PoPcParams.from_paper() is HanSaRam-VII's (seed 000); not rescaled to HRP-2LR"
     except (AttributeError, TypeError, ValueError) as exc:  # parameter set not available
         popc_m, popc_note = None, f"not run: {exc}"
 
@@ -395,9 +496,19 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
 
     def pick(r: TrialResult) -> dict[str, Any]:
         d = {k: r.metrics[k] for k in _KEYS}
-        d.update({k: r.metrics[k] for k in ("flights_measured", "designed_speed_mps",
-                                            "max_pitch_error_true_deg", "sim_time_s",
-                                            "pattern_time_s", "ik_fallbacks")})
+        d.update(
+            {
+                k: r.metrics[k]
+                for k in (
+                    "flights_measured",
+                    "designed_speed_mps",
+                    "max_pitch_error_true_deg",
+                    "sim_time_s",
+                    "pattern_time_s",
+                    "ik_fallbacks",
+                )
+            }
+        )
         return d
 
     summary: dict[str, Any] = {
@@ -410,21 +521,37 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
         "closed_loop_ideal_sim": pick(ideal),
         "open_loop_momentum_pattern": pick(mom_ol),
         "closed_loop_momentum_pattern": pick(mom_cl),
-        "momentum_pattern_L_max": [round(float(x), 3) for x in
-                                   np.abs(mom_pat.extras["L"]).max(axis=0)],
+        "momentum_pattern_L_max": [
+            round(float(x), 3) for x in np.abs(mom_pat.extras["L"]).max(axis=0)
+        ],
         "ablation": ablation,
         "popc_instead_of_impact_absorber": {"metrics": popc_m, "note": popc_note},
         "seed001": SEED001,
-        "pattern": {k: (float(v) if np.isscalar(v) else np.asarray(v).tolist())
-                    for k, v in ol.pattern.extras.items()} if ol.pattern else {},
+        "pattern": {
+            k: (float(v) if np.isscalar(v) else np.asarray(v).tolist())
+            for k, v in ol.pattern.extras.items()
+        }
+        if ol.pattern
+        else {},
         "realism": ol.metrics["realism"],
         "gains": GAINS,
         "closed_loop_additions": dict(ctrl, **IMPACT),
-        "speed_curve": None if speed is None else {
-            k: speed[k] for k in ("highest_stable_designed_mps", "stable_up_to_mps",
-                                  "fastest_achieved_mps", "highest_all_steps_designed_mps",
-                                  "fastest_achieved_all_steps_mps", "n_steps", "noise_seeds",
-                                  "table", "json")},
+        "speed_curve": None
+        if speed is None
+        else {
+            k: speed[k]
+            for k in (
+                "highest_stable_designed_mps",
+                "stable_up_to_mps",
+                "fastest_achieved_mps",
+                "highest_all_steps_designed_mps",
+                "fastest_achieved_all_steps_mps",
+                "n_steps",
+                "noise_seeds",
+                "table",
+                "json",
+            )
+        },
         "figures": figures,
         "video": cl.metrics.get("video"),
         "video_skipped": cl.metrics.get("video_skipped", "quick run" if quick else None),

@@ -92,8 +92,9 @@ class LegGeometry:
         joints, 300 mm upper leg, 300 mm lower leg, 93 mm ankle to sole. The vertical hip offset
         is not given; 0 is assumed (body origin = midpoint of the hip joints, as the paper's
         ``p_B`` is defined)."""
-        return cls(hip_offset_y=0.060, hip_offset_z=0.0, thigh=0.300, shank=0.300,
-                   ankle_to_sole=0.093)
+        return cls(
+            hip_offset_y=0.060, hip_offset_z=0.0, thigh=0.300, shank=0.300, ankle_to_sole=0.093
+        )
 
     @classmethod
     def hansaram7(cls) -> LegGeometry:
@@ -101,8 +102,9 @@ class LegGeometry:
         height (50 cm) and mass (5.3 kg). Assumed here (see ``docs/kinematics_patterns.md``):
         70 mm between the hip joints, 100 mm thigh, 100 mm shank, 35 mm ankle to sole, body
         origin at the midpoint of the hip joints (seed 000 Fig. 2 puts the body frame there)."""
-        return cls(hip_offset_y=0.035, hip_offset_z=0.0, thigh=0.100, shank=0.100,
-                   ankle_to_sole=0.035)
+        return cls(
+            hip_offset_y=0.035, hip_offset_z=0.0, thigh=0.100, shank=0.100, ankle_to_sole=0.035
+        )
 
     @property
     def leg_length(self) -> float:

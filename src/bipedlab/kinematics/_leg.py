@@ -253,8 +253,18 @@ def feet_ik(
     pb = _as_vec3(p_body, "p_body")
     Rb = _as_rot(R_body, "R_body")
     RbT = Rb.T
-    ql = leg_ik(geom, RbT @ (_as_vec3(p_left, "p_left") - pb), RbT @ _as_rot(R_left, "R_left"),
-                "left", clamp=clamp)
-    qr = leg_ik(geom, RbT @ (_as_vec3(p_right, "p_right") - pb),
-                RbT @ _as_rot(R_right, "R_right"), "right", clamp=clamp)
+    ql = leg_ik(
+        geom,
+        RbT @ (_as_vec3(p_left, "p_left") - pb),
+        RbT @ _as_rot(R_left, "R_left"),
+        "left",
+        clamp=clamp,
+    )
+    qr = leg_ik(
+        geom,
+        RbT @ (_as_vec3(p_right, "p_right") - pb),
+        RbT @ _as_rot(R_right, "R_right"),
+        "right",
+        clamp=clamp,
+    )
     return np.concatenate([ql, qr])

@@ -184,7 +184,9 @@ def basin_slice(
                 (row,) = backend.result(h)
                 if row["status"] != "ok":
                     raise BackendUnavailableError(
-                        "basin worker", row["message"], "rerun with workers=1 to see the error in-process"
+                        "basin worker",
+                        row["message"],
+                        "rerun with workers=1 to see the error in-process",
                     )
                 c = handles[h]
                 codes[c] = np.array(row["metrics"]["codes"].split(","), dtype=np.int64).reshape(

@@ -17,8 +17,9 @@ def _smooth(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return s**3 * (10 - 15 * s + 6 * s * s), 30 * s * s * (1 - s) ** 2
 
 
-def swing_height(s: np.ndarray, t_single: float, swing: SwingProfile) -> tuple[np.ndarray,
-                                                                              np.ndarray]:
+def swing_height(
+    s: np.ndarray, t_single: float, swing: SwingProfile
+) -> tuple[np.ndarray, np.ndarray]:
     """Sole height [m] and vertical velocity [m/s] over a swing, ``s`` = phase in [0, 1].
 
     Args:
@@ -32,8 +33,11 @@ def swing_height(s: np.ndarray, t_single: float, swing: SwingProfile) -> tuple[n
     h, D = swing.lift_height, t_single / 2.0
     vmax = swing.max_touchdown_velocity(t_single)
     if swing.touchdown_velocity > vmax + 1e-12:
-        raise ParameterError("touchdown_velocity", f"<= {vmax:.4g} m/s for this lift height and "
-                             f"swing time (monotone descent)", swing.touchdown_velocity)
+        raise ParameterError(
+            "touchdown_velocity",
+            f"<= {vmax:.4g} m/s for this lift height and swing time (monotone descent)",
+            swing.touchdown_velocity,
+        )
     w = swing.touchdown_velocity * D / h
     a, b, c = 10 - 4 * w, 7 * w - 15, 6 - 3 * w
     s = np.asarray(s, dtype=float)

@@ -129,12 +129,13 @@ class WalkingPattern:
             for j, side in enumerate(SIDES):
                 Rf = rpy_to_matrix(*self.foot_rpy[side][i])
                 try:
-                    q[i, 6 * j:6 * j + 6] = leg_ik(
-                        geom, Rb.T @ (self.foot_pos[side][i] - pb), Rb.T @ Rf, side,
-                        clamp=clamp)
+                    q[i, 6 * j : 6 * j + 6] = leg_ik(
+                        geom, Rb.T @ (self.foot_pos[side][i] - pb), Rb.T @ Rf, side, clamp=clamp
+                    )
                 except ReachabilityError as e:
-                    raise ReachabilityError(e.side, e.p_foot, e.distance, e.lo, e.hi,
-                                            e.reason, e.excess, sample=i) from None
+                    raise ReachabilityError(
+                        e.side, e.p_foot, e.distance, e.lo, e.hi, e.reason, e.excess, sample=i
+                    ) from None
         return q
 
     def sample(self, i: int) -> dict[str, Any]:
@@ -160,9 +161,21 @@ def _check_common(z_c: float, dt: float, plan: FootstepPlan, g: float) -> int:
     return int(round(plan.duration / dt)) + 1
 
 
-def _assemble(generator: str, plan: FootstepPlan, swing: SwingProfile, dt: float, z_c: float,
-              g: float, t: np.ndarray, xy: np.ndarray, vxy: np.ndarray, axy: np.ndarray,
-              zmp: np.ndarray, body_offset: Any, extras: dict[str, Any]) -> WalkingPattern:
+def _assemble(
+    generator: str,
+    plan: FootstepPlan,
+    swing: SwingProfile,
+    dt: float,
+    z_c: float,
+    g: float,
+    t: np.ndarray,
+    xy: np.ndarray,
+    vxy: np.ndarray,
+    axy: np.ndarray,
+    zmp: np.ndarray,
+    body_offset: Any,
+    extras: dict[str, Any],
+) -> WalkingPattern:
     n = len(t)
     com = np.column_stack([xy, np.full(n, z_c)])
     com_vel = np.column_stack([vxy, np.zeros(n)])
@@ -179,13 +192,32 @@ def _assemble(generator: str, plan: FootstepPlan, swing: SwingProfile, dt: float
 
         raise ParameterError("body_offset", "a finite 3-vector [m]", body_offset)
     cy, sy = np.cos(yaw), np.sin(yaw)
-    body_pos = com + np.column_stack([cy * off[0] - sy * off[1], sy * off[0] + cy * off[1],
-                                      np.full(n, off[2])])
+    body_pos = com + np.column_stack(
+        [cy * off[0] - sy * off[1], sy * off[0] + cy * off[1], np.full(n, off[2])]
+    )
     return WalkingPattern(
-        generator=generator, plan=plan, swing=swing, dt=dt, z_c=z_c, g=g, t=t, com=com,
-        com_vel=com_vel, com_acc=com_acc, zmp_ref=zmp, body_pos=body_pos, body_rpy=body_rpy,
-        body_offset=off, foot_pos=pos, foot_vel=vel, foot_rpy=rpy, phase=phase,
-        support=support, force_share=force_share(zmp, pos, phase), extras=extras)
+        generator=generator,
+        plan=plan,
+        swing=swing,
+        dt=dt,
+        z_c=z_c,
+        g=g,
+        t=t,
+        com=com,
+        com_vel=com_vel,
+        com_acc=com_acc,
+        zmp_ref=zmp,
+        body_pos=body_pos,
+        body_rpy=body_rpy,
+        body_offset=off,
+        foot_pos=pos,
+        foot_vel=vel,
+        foot_rpy=rpy,
+        phase=phase,
+        support=support,
+        force_share=force_share(zmp, pos, phase),
+        extras=extras,
+    )
 
 
 def lipm_pattern(
@@ -222,8 +254,9 @@ def lipm_pattern(
     t = np.arange(n) * dt
     kt, kp = zmp_knots(plan)
     x, xd, xdd = lipm_com(kt, kp, t, z_c, g)
-    return _assemble("lipm", plan, swing, dt, z_c, g, t, x, xd, xdd, zmp_reference(plan, t),
-                     body_offset, {})
+    return _assemble(
+        "lipm", plan, swing, dt, z_c, g, t, x, xd, xdd, zmp_reference(plan, t), body_offset, {}
+    )
 
 
 def preview_pattern(
@@ -260,8 +293,21 @@ def preview_pattern(
     zmp = zmp_reference(plan, t)
     gains = preview_gains(z_c, dt, preview_time=preview_time, q_e=q_e, r=r, g=g)
     x, xd, xdd, p = preview_com(zmp, gains)
-    return _assemble("preview", plan, swing, dt, z_c, g, t, x, xd, xdd, zmp, body_offset,
-                     {"zmp_model": p, "gains": gains})
+    return _assemble(
+        "preview",
+        plan,
+        swing,
+        dt,
+        z_c,
+        g,
+        t,
+        x,
+        xd,
+        xdd,
+        zmp,
+        body_offset,
+        {"zmp_model": p, "gains": gains},
+    )
 
 
 #: Pattern generators by name (for the ``walk --pattern`` option).

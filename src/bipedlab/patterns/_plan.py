@@ -114,16 +114,28 @@ class FootstepPlan:
         :meth:`bipedlab.kinematics.LegGeometry.hansaram7`), 25 ms contact window (the time the
         paper's PO/PC needed to make the landing passive, "five steps (25 ms)"), 1 s of
         standing before and after."""
-        return cls(step_length=0.040, step_width=0.070, t_single=0.60, t_double=0.15,
-                   n_steps=n_steps, t_contact=0.025)
+        return cls(
+            step_length=0.040,
+            step_width=0.070,
+            t_single=0.60,
+            t_double=0.15,
+            n_steps=n_steps,
+            t_contact=0.025,
+        )
 
     @classmethod
     def hrp2lr_walk(cls, n_steps: int = 20) -> FootstepPlan:
         """A walking gait for HRP-2LR (seed 001 reports running only; this gait is bipedlab's
         choice): 0.15 m steps, 0.12 m width (= the hip spacing, Table I), 0.7 s single and
         0.1 s double support, 25 ms contact window."""
-        return cls(step_length=0.15, step_width=0.12, t_single=0.70, t_double=0.10,
-                   n_steps=n_steps, t_contact=0.025)
+        return cls(
+            step_length=0.15,
+            step_width=0.12,
+            t_single=0.70,
+            t_double=0.10,
+            n_steps=n_steps,
+            t_contact=0.025,
+        )
 
     @property
     def step_period(self) -> float:
@@ -148,8 +160,10 @@ class FootstepPlan:
     def footholds(self) -> list[Foothold]:
         """All footholds in time order: the two initial ones (left, right), then one per step."""
         half = self.step_width / 2.0
-        out = [Foothold("left", 0.0, half, 0.0, -math.inf, -math.inf, 0),
-               Foothold("right", 0.0, -half, 0.0, -math.inf, -math.inf, 0)]
+        out = [
+            Foothold("left", 0.0, half, 0.0, -math.inf, -math.inf, 0),
+            Foothold("right", 0.0, -half, 0.0, -math.inf, -math.inf, 0),
+        ]
         cx = cy = heading = 0.0
         for k in range(1, self.n_steps + 1):
             heading += self.turn
@@ -158,9 +172,17 @@ class FootstepPlan:
             side = self.swing_side(k)
             sgn = 1.0 if side == "left" else -1.0
             t0 = self.t_start + (k - 1) * self.step_period
-            out.append(Foothold(side, cx - sgn * half * math.sin(heading),
-                                cy + sgn * half * math.cos(heading), heading,
-                                t0, t0 + self.t_single, k))
+            out.append(
+                Foothold(
+                    side,
+                    cx - sgn * half * math.sin(heading),
+                    cy + sgn * half * math.cos(heading),
+                    heading,
+                    t0,
+                    t0 + self.t_single,
+                    k,
+                )
+            )
         return out
 
 

@@ -64,8 +64,12 @@ __all__ = [
 #: Order of the feet in the (N, 2, ...) arrays of :class:`RunningPattern` (seed 001 i = 1, 2).
 FEET: tuple[str, str] = ("right", "left")
 #: Integer code of each phase in :attr:`RunningPattern.phase`.
-PHASE_CODES: tuple[RunPhase, ...] = (RunPhase.RIGHT, RunPhase.LEFT, RunPhase.DOUBLE,
-                                     RunPhase.FLIGHT)
+PHASE_CODES: tuple[RunPhase, ...] = (
+    RunPhase.RIGHT,
+    RunPhase.LEFT,
+    RunPhase.DOUBLE,
+    RunPhase.FLIGHT,
+)
 _R, _L, _D, _F = 0, 1, 2, 3
 
 #: RK4 sub-steps per output sample for the horizontal dynamics.
@@ -125,17 +129,18 @@ class RunningPatternParams:
         check_range("t_flight", self.t_flight, 0.0, 1.0, unit="s")
         check_range("t_double", self.t_double, 0.0, 1.0, unit="s")
         if (self.t_flight > 0) == (self.t_double > 0):
-            raise ParameterError("t_flight, t_double", "exactly one of them > 0",
-                                 (self.t_flight, self.t_double))
+            raise ParameterError(
+                "t_flight, t_double", "exactly one of them > 0", (self.t_flight, self.t_double)
+            )
         check_range("speed", self.speed, 0.0, 2.0, unit="m/s")
         check_int("n_steps", self.n_steps, 3, 10000)
-        check_range("step_width", self.step_width, 0.0, 1.0, lo_open=True, hi_open=True,
-                    unit="m")
+        check_range("step_width", self.step_width, 0.0, 1.0, lo_open=True, hi_open=True, unit="m")
         check_range("com_height", self.com_height, 0.0, 5.0, lo_open=True, unit="m")
         check_range("mass", self.mass, 0.0, lo_open=True, unit="kg")
         check_range("lift_height", self.lift_height, 0.0, 0.3, lo_open=True, unit="m")
-        check_range("double_force_ratio", self.double_force_ratio, 0.0, 1.0, lo_open=True,
-                    hi_open=True)
+        check_range(
+            "double_force_ratio", self.double_force_ratio, 0.0, 1.0, lo_open=True, hi_open=True
+        )
         check_range("t_start_double", self.t_start_double, 0.0, 5.0, lo_open=True, unit="s")
         check_range("t_stand", self.t_stand, 0.0, 10.0, unit="s")
         check_range("start_stagger", self.start_stagger, 0.0, 0.5, unit="m")
@@ -162,8 +167,14 @@ class RunningPatternParams:
         """Stepping in place with the same machinery (seed 001 Fig. 13): speed 0, the 0.06 s
         flight replaced by a 0.06 s double support carrying b = 0.4 of the weight, which puts
         the peak vertical force at 1.53 m g (465 N for 31 kg; the seed reports "about 500 N")."""
-        base = dict(t_flight=0.0, t_double=0.06, speed=0.0, double_force_ratio=0.4,
-                    start_stagger=0.0, t_start_double=0.8)
+        base = dict(
+            t_flight=0.0,
+            t_double=0.06,
+            speed=0.0,
+            double_force_ratio=0.4,
+            start_stagger=0.0,
+            t_start_double=0.8,
+        )
         base.update(kw)
         return cls(**base)
 
@@ -259,11 +270,16 @@ class RunningPattern:
         """Designed total ground force (N, 3) [N]."""
         return self.f_d.sum(axis=1)
 
-    def solve_ik(self, geom: LegGeometry, *,
-                 com_in_body: Callable[[np.ndarray], np.ndarray] | None = None,
-                 body_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
-                 iterations: int = 3, mass_model: MassModel | None = None,
-                 momentum_iterations: int = 0) -> np.ndarray:
+    def solve_ik(
+        self,
+        geom: LegGeometry,
+        *,
+        com_in_body: Callable[[np.ndarray], np.ndarray] | None = None,
+        body_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        iterations: int = 3,
+        mass_model: MassModel | None = None,
+        momentum_iterations: int = 0,
+    ) -> np.ndarray:
         """Body positions and joint angles by inverse kinematics; sets :attr:`body_pos`, :attr:`q`.
 
         With ``mass_model`` the pattern is made consistent with the multibody robot (a
@@ -317,8 +333,9 @@ class RunningPattern:
                 _, _, ang, i_c = whole_body_momentum(mass_model, geom, body, rpy, q, dt)
                 if it > 0:  # secant: L changed by gain x the locked-inertia prediction
                     num = np.einsum("ni,ni->i", ang[:, :2] - ang_prev, pred)
-                    gain = np.clip(num / np.maximum(np.einsum("ni,ni->i", pred, pred), 1e-12),
-                                   0.1, 1.0)
+                    gain = np.clip(
+                        num / np.maximum(np.einsum("ni,ni->i", pred, pred), 1e-12), 0.1, 1.0
+                    )
                 dw = -np.linalg.solve(i_c[:, :2, :2], ang[:, :2, None])[..., 0] / gain
                 d_ang = np.cumsum(dw, axis=0) * dt
                 d_ang -= _moving_average(d_ang, n_avg)
@@ -352,8 +369,9 @@ class RunningPattern:
             rb = eye if not rpy[i].any() else rpy_to_matrix(*rpy[i])
             for j, side in enumerate(LEG_ORDER):
                 k = FEET.index(side)
-                q[i, 6 * j:6 * j + 6] = leg_ik(geom, rb.T @ (self.foot_pos[i, k] - body[i]),
-                                               rb.T, side)
+                q[i, 6 * j : 6 * j + 6] = leg_ik(
+                    geom, rb.T @ (self.foot_pos[i, k] - body[i]), rb.T, side
+                )
         return q
 
 
@@ -369,8 +387,17 @@ def _body_rates(rpy: np.ndarray, dt: float) -> np.ndarray:
     """Body-frame angular velocity (N, 3) [rad/s] of R = Rz Ry Rx(rpy) by central differences."""
     r = np.array([rpy_to_matrix(*a) for a in rpy])
     w_hat = np.transpose(r, (0, 2, 1)) @ np.gradient(r, dt, axis=0)
-    return np.stack([w_hat[:, 2, 1] - w_hat[:, 1, 2], w_hat[:, 0, 2] - w_hat[:, 2, 0],
-                     w_hat[:, 1, 0] - w_hat[:, 0, 1]], -1) / 2
+    return (
+        np.stack(
+            [
+                w_hat[:, 2, 1] - w_hat[:, 1, 2],
+                w_hat[:, 0, 2] - w_hat[:, 2, 0],
+                w_hat[:, 1, 0] - w_hat[:, 0, 1],
+            ],
+            -1,
+        )
+        / 2
+    )
 
 
 # ---------------------------------------------------------------------------- whole-body model
@@ -420,17 +447,19 @@ def _rot(axis: int, a: np.ndarray) -> np.ndarray:
     return r
 
 
-def _parts(model: MassModel, geom: LegGeometry, body_pos: np.ndarray, body_rot: np.ndarray,
-           q: np.ndarray) -> list[tuple[float, np.ndarray, np.ndarray, np.ndarray]]:
+def _parts(
+    model: MassModel, geom: LegGeometry, body_pos: np.ndarray, body_rot: np.ndarray, q: np.ndarray
+) -> list[tuple[float, np.ndarray, np.ndarray, np.ndarray]]:
     """(mass, world centre (N,3), world rotation (N,3,3), inertia diag) of every part."""
     n = len(q)
     out = []
     for m, c, inertia in model.body:
-        out.append((m, body_pos + body_rot @ np.asarray(c, float), body_rot,
-                    np.asarray(inertia, float)))
+        out.append(
+            (m, body_pos + body_rot @ np.asarray(c, float), body_rot, np.asarray(inertia, float))
+        )
     for j, side in enumerate(LEG_ORDER):
         sg = side_sign(side)
-        qq = q[:, 6 * j:6 * j + 6]
+        qq = q[:, 6 * j : 6 * j + 6]
         r = [_rot(2, qq[:, 0])]
         r.append(r[0] @ _rot(0, qq[:, 1]))
         r.append(r[1] @ _rot(1, qq[:, 2]))
@@ -449,9 +478,14 @@ def _parts(model: MassModel, geom: LegGeometry, body_pos: np.ndarray, body_rot: 
     return out
 
 
-def whole_body_momentum(model: MassModel, geom: LegGeometry, body_pos: np.ndarray,
-                        body_rpy: np.ndarray, q: np.ndarray, dt: float
-                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def whole_body_momentum(
+    model: MassModel,
+    geom: LegGeometry,
+    body_pos: np.ndarray,
+    body_rpy: np.ndarray,
+    q: np.ndarray,
+    dt: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Whole-body CoM, linear momentum, centroidal angular momentum and locked inertia.
 
     Velocities by central differences of the sampled motion (second order in ``dt``).
@@ -481,13 +515,23 @@ def whole_body_momentum(model: MassModel, geom: LegGeometry, body_pos: np.ndarra
     for m, x, r, inertia in parts:
         v = np.gradient(x, dt, axis=0)
         w_hat = np.gradient(r, dt, axis=0) @ np.transpose(r, (0, 2, 1))
-        w = np.stack([w_hat[:, 2, 1] - w_hat[:, 1, 2], w_hat[:, 0, 2] - w_hat[:, 2, 0],
-                      w_hat[:, 1, 0] - w_hat[:, 0, 1]], -1) / 2
+        w = (
+            np.stack(
+                [
+                    w_hat[:, 2, 1] - w_hat[:, 1, 2],
+                    w_hat[:, 0, 2] - w_hat[:, 2, 0],
+                    w_hat[:, 1, 0] - w_hat[:, 0, 1],
+                ],
+                -1,
+            )
+            / 2
+        )
         i_w = np.einsum("nij,j,nkj->nik", r, inertia, r)
         d = x - com
         ang += m * np.cross(d, v - vcom) + np.einsum("nij,nj->ni", i_w, w)
-        i_c += i_w + m * (np.einsum("ni,ni->n", d, d)[:, None, None] * eye
-                          - np.einsum("ni,nj->nij", d, d))
+        i_c += i_w + m * (
+            np.einsum("ni,ni->n", d, d)[:, None, None] * eye - np.einsum("ni,nj->nij", d, d)
+        )
     return com, m_tot * vcom, ang, i_c
 
 
@@ -495,8 +539,11 @@ def whole_body_momentum(model: MassModel, geom: LegGeometry, body_pos: np.ndarra
 def _smooth(u: np.ndarray | float) -> tuple[Any, Any, Any]:
     """Quintic 0 -> 1 on [0, 1] with zero end velocity/acceleration: value, d/du, d2/du2."""
     u = np.asarray(u, float)
-    return (u**3 * (10 - 15 * u + 6 * u * u), 30 * u * u * (1 - u) ** 2,
-            60 * u * (1 - u) * (1 - 2 * u))
+    return (
+        u**3 * (10 - 15 * u + 6 * u * u),
+        30 * u * u * (1 - u) ** 2,
+        60 * u * (1 - u) * (1 - 2 * u),
+    )
 
 
 def _bump(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -504,8 +551,15 @@ def _bump(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return 64 * u**3 * (1 - u) ** 3, 192 * u * u * (1 - u) ** 2 * (1 - 2 * u)
 
 
-def _rk4(w2: Callable[[float], float], p: Callable[[float], np.ndarray], t0: float, n: int,
-         h: float, x0: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _rk4(
+    w2: Callable[[float], float],
+    p: Callable[[float], np.ndarray],
+    t0: float,
+    n: int,
+    h: float,
+    x0: np.ndarray,
+    v0: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Integrate x'' = w2(t) (x - p(t)) for a batch of 2-D states; returns x, v, a at the
     n + 1 grid points t0 + k h, shape (n + 1, ..., 2)."""
     x, v = np.array(x0, float), np.array(v0, float)
@@ -567,8 +621,12 @@ class _Builder:
         w = math.pi / ts
         zdd = g * (b + A * np.sin(w * tau)) - g
         zd = -self.vz_lo + g * (b - 1) * tau + g * A * (1 - np.cos(w * tau)) / w
-        z = (self.z0 - self.vz_lo * tau + 0.5 * g * (b - 1) * tau**2
-             + g * A * (tau / w - np.sin(w * tau) / w**2))
+        z = (
+            self.z0
+            - self.vz_lo * tau
+            + 0.5 * g * (b - 1) * tau**2
+            + g * A * (tau / w - np.sin(w * tau) / w**2)
+        )
         return z, zd, zdd, self.m * (zdd + g)
 
     def between_vertical(self, tau: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -634,8 +692,10 @@ class _Builder:
                 vb = np.tile(vs[-1], (nn + 1, 1))
                 ab = np.zeros_like(xb)
             else:
+
                 def pz(t: float) -> np.ndarray:
                     return jump * _smooth(min(max(t / tn, 0.0), 1.0))[0]
+
                 xb, vb, ab = _rk4(self._w2_between, pz, 0.0, nn, h, xs[-1], vs[-1])
             return xs, vs, a_s, xb, vb, ab
 
@@ -644,13 +704,17 @@ class _Builder:
         e = np.eye(2)
         cols = []
         for k in range(2):  # position, velocity unit states (x and y share the map)
-            r = cycle(e[k] * 1.0, np.zeros(2), np.zeros(2)) if k == 0 else \
-                cycle(np.zeros(2), np.ones(2), np.zeros(2))
+            r = (
+                cycle(e[k] * 1.0, np.zeros(2), np.zeros(2))
+                if k == 0
+                else cycle(np.zeros(2), np.ones(2), np.zeros(2))
+            )
             cols.append(r)
         rj = cycle(np.zeros(2), np.zeros(2), np.ones(2))
         # x: per axis scalars (both axes integrate the same scalar ODE)
-        phi = np.array([[cols[0][3][-1, 0], cols[1][3][-1, 0]],
-                        [cols[0][4][-1, 0], cols[1][4][-1, 0]]])
+        phi = np.array(
+            [[cols[0][3][-1, 0], cols[1][3][-1, 0]], [cols[0][4][-1, 0], cols[1][4][-1, 0]]]
+        )
         gj = np.array([rj[3][-1, 0], rj[4][-1, 0]])  # response to a unit ZMP jump
         del base
         L = prm.speed * (ts + tn)
@@ -659,12 +723,16 @@ class _Builder:
         # y (right foot at y = 0, next foot at +w): phi s + gj w - (w, 0) = -s
         sy = np.linalg.solve(phi + np.eye(2), np.array([w, 0.0]) - gj * w)
         jump = np.array([L, w])
-        xs, vs, a_s, xb, vb, ab = cycle(np.array([sx[0], sy[0]]), np.array([sx[1], sy[1]]),
-                                        jump)
-        return dict(L=L, x0=np.array([sx[0], sy[0]]), v0=np.array([sx[1], sy[1]]),
-                    support=(xs[::_SUB], vs[::_SUB], a_s[::_SUB]),
-                    between=(xb[::_SUB], vb[::_SUB], ab[::_SUB]), jump=jump,
-                    end=(xb[-1], vb[-1]))
+        xs, vs, a_s, xb, vb, ab = cycle(np.array([sx[0], sy[0]]), np.array([sx[1], sy[1]]), jump)
+        return dict(
+            L=L,
+            x0=np.array([sx[0], sy[0]]),
+            v0=np.array([sx[1], sy[1]]),
+            support=(xs[::_SUB], vs[::_SUB], a_s[::_SUB]),
+            between=(xb[::_SUB], vb[::_SUB], ab[::_SUB]),
+            jump=jump,
+            end=(xb[-1], vb[-1]),
+        )
 
     def start(self, per: dict[str, Any]) -> dict[str, Any]:
         """Start double support + first support (left foot at the origin of this frame; the
@@ -709,6 +777,7 @@ class _Builder:
                 if k == 0:
                     return p_s * (1 - _smooth(u)[0])
                 return np.full(2, u * u * (1 - u) ** 2 * u ** (k - 1))
+
             return f
 
         # The ZMP correction c . b(u) that launches the CoM into (x_s, v_s) is chosen to keep the
@@ -739,11 +808,22 @@ class _Builder:
         td_grid = np.arange(self.nd0 + 1) * prm.dt
         pd = np.array([p_ds(t) for t in td_grid])
         return dict(
-            ds=_Segment(np.full(self.nd0 + 1, z_stand), np.zeros(self.nd0 + 1),
-                        np.zeros(self.nd0 + 1), xd[::_SUB], vd[::_SUB], ad[::_SUB], pd),
-            ss=_Segment(z1, zd1, zdd1, xf[::_SUB], vf[::_SUB], af[::_SUB],
-                        np.zeros((self.ns + 1, 2))),
-            fz_ss=fz1, p_s=p_s, z_stand=z_stand)
+            ds=_Segment(
+                np.full(self.nd0 + 1, z_stand),
+                np.zeros(self.nd0 + 1),
+                np.zeros(self.nd0 + 1),
+                xd[::_SUB],
+                vd[::_SUB],
+                ad[::_SUB],
+                pd,
+            ),
+            ss=_Segment(
+                z1, zd1, zdd1, xf[::_SUB], vf[::_SUB], af[::_SUB], np.zeros((self.ns + 1, 2))
+            ),
+            fz_ss=fz1,
+            p_s=p_s,
+            z_stand=z_stand,
+        )
 
 
 # ---------------------------------------------------------------------------- assembly
@@ -769,6 +849,7 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
     com, vel, acc, zmp, phase, fz_tot = [], [], [], [], [], []
     contact: list = []  # per sample: designed contact (2,)
     touchdowns: list[tuple[float, int, bool]] = []
+
     # footholds: support k (0..n_sup-1) on foot side(k): first support on the LEFT foot
     def side(k: int) -> int:
         return 1 if k % 2 == 0 else 0  # index in FEET (0 right, 1 left)
@@ -842,12 +923,38 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
     ph = _L if side(k) == 1 else _R
     cont = (side(k) == 0, side(k) == 1)
     rev = slice(None, None, -1)
-    add(ss.xy[rev], -ss.v[rev], ss.a[rev], ss.z[rev], -ss.zd[rev], ss.zdd[rev], ss.p[rev], o, ph,
-        cont, ns, sign_y=sy, sign_x=-1.0)
+    add(
+        ss.xy[rev],
+        -ss.v[rev],
+        ss.a[rev],
+        ss.z[rev],
+        -ss.zd[rev],
+        ss.zdd[rev],
+        ss.p[rev],
+        o,
+        ph,
+        cont,
+        ns,
+        sign_y=sy,
+        sign_x=-1.0,
+    )
     # the other foot lands beside the last support foot; stop double support = start mirrored
     touchdowns.append((t_now(), 1 - side(k), False))
-    add(ds.xy[rev], -ds.v[rev], ds.a[rev], ds.z[rev], -ds.zd[rev], ds.zdd[rev], ds.p[rev], o, _D,
-        (True, True), nd0 + 1, sign_y=sy, sign_x=-1.0)
+    add(
+        ds.xy[rev],
+        -ds.v[rev],
+        ds.a[rev],
+        ds.z[rev],
+        -ds.zd[rev],
+        ds.zdd[rev],
+        ds.p[rev],
+        o,
+        _D,
+        (True, True),
+        nd0 + 1,
+        sign_y=sy,
+        sign_x=-1.0,
+    )
     o_end = com[-1][:2]
     for _ in range(nst):
         com.append(np.r_[o_end, st["z_stand"]])
@@ -876,9 +983,13 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
         starts = np.flatnonzero(np.diff(np.r_[0, c]) == 1)
         ends = np.flatnonzero(np.diff(np.r_[c, 0]) == -1)
         if len(starts) != len(holds[f]):  # pragma: no cover - construction invariant
-            raise StateError(f"pattern contact runs of foot {f}", f"{len(holds[f])} (one per foothold)", len(starts))
+            raise StateError(
+                f"pattern contact runs of foot {f}",
+                f"{len(holds[f])} (one per foothold)",
+                len(starts),
+            )
         for j, (i0, i1) in enumerate(zip(starts, ends, strict=True)):
-            foot_pos[i0:i1 + 1, f, :2] = holds[f][j]
+            foot_pos[i0 : i1 + 1, f, :2] = holds[f][j]
             if j + 1 < len(starts):
                 i_next = starts[j + 1]
                 t_lift, t_land = t[i1] + dt, t[i_next]
@@ -893,7 +1004,7 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
                 foot_pos[sw, f, 2] = prm.lift_height * bz
                 foot_vel[sw, f, 2] = prm.lift_height * dbz / T
             else:
-                foot_pos[i1 + 1:, f, :2] = holds[f][j]
+                foot_pos[i1 + 1 :, f, :2] = holds[f][j]
     # ---- designed forces: total m (c'' + g) split over the contact feet
     f_tot = m * (acc_a + np.array([0.0, 0.0, g]))
     f_d = np.zeros((n, 2, 3))
@@ -918,14 +1029,33 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
             pz = np.r_[zmp_a[i], 0.0]
             tau_d[i, k] = -np.cross(np.r_[foot_pos[i, k, :2], 0.0] - pz, f_tot[i])
     pat = RunningPattern(
-        params=prm, t=t, com=com_a, com_vel=vel_a, com_acc=acc_a, zmp=zmp_a, phase=ph_a,
-        contact=cont_a, foot_pos=foot_pos, foot_vel=foot_vel, f_d=f_d, tau_d=tau_d,
-        body_rpy=np.zeros((n, 3)), body_omega=np.zeros((n, 3)), body_pos=com_a.copy(),
+        params=prm,
+        t=t,
+        com=com_a,
+        com_vel=vel_a,
+        com_acc=acc_a,
+        zmp=zmp_a,
+        phase=ph_a,
+        contact=cont_a,
+        foot_pos=foot_pos,
+        foot_vel=foot_vel,
+        f_d=f_d,
+        tau_d=tau_d,
+        body_rpy=np.zeros((n, 3)),
+        body_omega=np.zeros((n, 3)),
+        body_pos=com_a.copy(),
         touchdowns=touchdowns,
-        extras=dict(step_length_m=L, z_stand_m=st["z_stand"], touchdown_state=per["x0"],
-                    touchdown_velocity=per["v0"], vz_liftoff_mps=bld.vz_lo,
-                    bump_ratio=bld.A, base_ratio=bld.b, first_bump_ratio=bld.A0,
-                    peak_force_N=float(f_tot[:, 2].max())),
+        extras=dict(
+            step_length_m=L,
+            z_stand_m=st["z_stand"],
+            touchdown_state=per["x0"],
+            touchdown_velocity=per["v0"],
+            vz_liftoff_mps=bld.vz_lo,
+            bump_ratio=bld.A,
+            base_ratio=bld.b,
+            first_bump_ratio=bld.A0,
+            peak_force_N=float(f_tot[:, 2].max()),
+        ),
     )
     return pat
 
@@ -954,8 +1084,7 @@ class RegeneratedCom:
     force: np.ndarray
 
 
-def regenerate_com(pattern: RunningPattern, start: int, com0: Any, vel0: Any
-                   ) -> RegeneratedCom:
+def regenerate_com(pattern: RunningPattern, start: int, com0: Any, vel0: Any) -> RegeneratedCom:
     """Re-plan the rest of a support phase from a measured CoM state (not in seed 001).
 
     Seed 001 names "a pattern regenerated online from the measured state" as future work. Here
@@ -986,8 +1115,11 @@ def regenerate_com(pattern: RunningPattern, start: int, com0: Any, vel0: Any
     i0 = int(start)
     between = (PHASE_CODES.index(RunPhase.FLIGHT), PHASE_CODES.index(RunPhase.DOUBLE))
     if int(pattern.phase[i0]) in between:
-        raise ParameterError("start", "a sample in a single support phase",
-                             f"{i0} ({PHASE_CODES[int(pattern.phase[i0])].name})")
+        raise ParameterError(
+            "start",
+            "a sample in a single support phase",
+            f"{i0} ({PHASE_CODES[int(pattern.phase[i0])].name})",
+        )
     after = np.flatnonzero(np.isin(pattern.phase[i0:], between))
     if len(after) == 0:
         raise ParameterError("start", "a support followed by a flight or double support", i0)

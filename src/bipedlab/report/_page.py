@@ -239,8 +239,12 @@ def build_report(directory: str | Path, *, title: str | None = None) -> Path:
         raise ConfigError(str(root), None, "not a directory")
     c = collect(root)
     if not (c.sweep_manifest or c.figures or c.videos or c.metrics):
-        raise ConfigError(str(root), None, "nothing to report: no sweep manifest, figures, videos "
-                          "or metrics.json/summary.json (is this an experiment or sweep directory?)")
+        raise ConfigError(
+            str(root),
+            None,
+            "nothing to report: no sweep manifest, figures, videos "
+            "or metrics.json/summary.json (is this an experiment or sweep directory?)",
+        )
     title = title or root.resolve().name
     kind = "sweep" if c.sweep_manifest else "experiment"
     body: list[str] = [

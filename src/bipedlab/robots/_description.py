@@ -340,19 +340,27 @@ class RobotDescription:
         check_range("ft_sensor_z", self.ft_sensor_z, -self.leg.ankle_to_sole, 0.0, unit="m")
         _vec3("imu_pos", self.imu_pos)
         check_range("control_period", self.control_period, 0.0, 0.1, lo_open=True, unit="s")
-        check_range("physics_timestep", self.physics_timestep, 0.0, self.control_period,
-                    lo_open=True, unit="s")
+        check_range(
+            "physics_timestep",
+            self.physics_timestep,
+            0.0,
+            self.control_period,
+            lo_open=True,
+            unit="s",
+        )
         n = self.control_period / self.physics_timestep
         if abs(n - round(n)) > 1e-9:
             raise ParameterError(
-                "physics_timestep", f"a divisor of control_period = {self.control_period:g} s",
+                "physics_timestep",
+                f"a divisor of control_period = {self.control_period:g} s",
                 self.physics_timestep,
             )
         check_range("friction", self.friction, 0.0, 10.0, lo_open=True)
         check_range("nominal_knee", self.nominal_knee, 0.0, 2.5, unit="rad")
         if self.sole.thickness > self.leg.ankle_to_sole and self.leg.ankle_to_sole > 0:
             raise ParameterError(
-                "sole.thickness", f"<= ankle_to_sole = {self.leg.ankle_to_sole:g} m",
+                "sole.thickness",
+                f"<= ankle_to_sole = {self.leg.ankle_to_sole:g} m",
                 self.sole.thickness,
             )
 

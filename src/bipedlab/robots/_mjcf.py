@@ -68,8 +68,9 @@ def _combined_inertial(links: tuple[Link, ...]) -> tuple[float, np.ndarray, np.n
 
 
 def _inertial(mass: float, pos: np.ndarray, inertia: np.ndarray) -> str:
-    full = _f(inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2],
-              inertia[1, 2])
+    full = _f(
+        inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]
+    )
     return f'<inertial pos="{_f(*pos)}" mass="{mass:.9g}" fullinertia="{full}"/>'
 
 
@@ -138,8 +139,12 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
     else:
         b = desc.bushing
         assert b is not None  # checked by RobotDescription
-        plate = Link("sole_plate", desc.sole_link, (sole.length, sole.width, sole.thickness),
-                     (cx, cy, z_sole + sole.thickness / 2 - b.z))
+        plate = Link(
+            "sole_plate",
+            desc.sole_link,
+            (sole.length, sole.width, sole.thickness),
+            (cx, cy, z_sole + sole.thickness / 2 - b.z),
+        )
         out.append(f'<body name="{side}_sole_plate" pos="{_f(0.0, 0.0, b.z)}">')
         out.append(
             f'<joint name="{side}_bush_z" type="slide" axis="0 0 1" stiffness="{b.k_z:.9g}" '
@@ -151,10 +156,15 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
                 f'damping="{b.d_rot:.9g}" range="{_f(-b.travel_rot, b.travel_rot)}"/>'
             )
         out.append(_inertial(plate.mass, np.asarray(plate.pos), np.diag(plate.inertia)))
-        out.append(sole_box.replace(
-            f'pos="{_f(cx, cy, z_sole + sole.thickness / 2)}"', f'pos="{_f(*plate.pos)}"'))
-        out.append(f'<site name="{side}_ft" pos="{_f(0.0, 0.0, desc.ft_sensor_z - b.z)}" '
-                   f'size="0.006" rgba="0.2 0.2 0.9 1"/>')
+        out.append(
+            sole_box.replace(
+                f'pos="{_f(cx, cy, z_sole + sole.thickness / 2)}"', f'pos="{_f(*plate.pos)}"'
+            )
+        )
+        out.append(
+            f'<site name="{side}_ft" pos="{_f(0.0, 0.0, desc.ft_sensor_z - b.z)}" '
+            f'size="0.006" rgba="0.2 0.2 0.9 1"/>'
+        )
         out.append("</body>")
     out.extend(["</body>"] * len(LEG_JOINTS))
     return out

@@ -22,8 +22,12 @@ _SIDES = ("left", "right")
 
 def _obs_items(obs: Observation) -> list[tuple[str, np.ndarray]]:
     items = [
-        ("q", obs.q), ("dq", obs.dq), ("accel", obs.accel), ("gyro", obs.gyro),
-        ("foot_force", obs.foot_force.reshape(-1)), ("foot_torque", obs.foot_torque.reshape(-1)),
+        ("q", obs.q),
+        ("dq", obs.dq),
+        ("accel", obs.accel),
+        ("gyro", obs.gyro),
+        ("foot_force", obs.foot_force.reshape(-1)),
+        ("foot_torque", obs.foot_torque.reshape(-1)),
     ]
     if obs.fsr is not None:
         items.append(("fsr", obs.fsr.reshape(-1)))
@@ -33,25 +37,52 @@ def _obs_items(obs: Observation) -> list[tuple[str, np.ndarray]]:
 def _obs_values(obs: Observation) -> tuple[np.ndarray, ...]:
     """The values of :func:`_obs_items`, in its order (no names: the per-tick fast path)."""
     if obs.fsr is not None:
-        return (obs.q, obs.dq, obs.accel, obs.gyro, obs.foot_force.reshape(-1),
-                obs.foot_torque.reshape(-1), obs.fsr.reshape(-1))
-    return (obs.q, obs.dq, obs.accel, obs.gyro, obs.foot_force.reshape(-1),
-            obs.foot_torque.reshape(-1))
+        return (
+            obs.q,
+            obs.dq,
+            obs.accel,
+            obs.gyro,
+            obs.foot_force.reshape(-1),
+            obs.foot_torque.reshape(-1),
+            obs.fsr.reshape(-1),
+        )
+    return (
+        obs.q,
+        obs.dq,
+        obs.accel,
+        obs.gyro,
+        obs.foot_force.reshape(-1),
+        obs.foot_torque.reshape(-1),
+    )
 
 
 def _true_values(ts: TrueState) -> tuple[np.ndarray, ...]:
     """The values of :func:`_true_items`, in its order."""
     fr = ts.foot_rot
-    return (ts.base_pos, ts.base_rpy, ts.com, ts.com_vel, ts.foot_pos.reshape(-1),
-            np.arctan2(fr[:, 1, 0], fr[:, 0, 0]), ts.foot_fz, ts.cop, ts.zmp_model)
+    return (
+        ts.base_pos,
+        ts.base_rpy,
+        ts.com,
+        ts.com_vel,
+        ts.foot_pos.reshape(-1),
+        np.arctan2(fr[:, 1, 0], fr[:, 0, 0]),
+        ts.foot_fz,
+        ts.cop,
+        ts.zmp_model,
+    )
 
 
 def _true_items(ts: TrueState) -> list[tuple[str, np.ndarray]]:
     return [
-        ("true_base_pos", ts.base_pos), ("true_base_rpy", ts.base_rpy), ("true_com", ts.com),
-        ("true_com_vel", ts.com_vel), ("true_foot_pos", ts.foot_pos.reshape(-1)),
+        ("true_base_pos", ts.base_pos),
+        ("true_base_rpy", ts.base_rpy),
+        ("true_com", ts.com),
+        ("true_com_vel", ts.com_vel),
+        ("true_foot_pos", ts.foot_pos.reshape(-1)),
         ("true_foot_yaw", np.arctan2(ts.foot_rot[:, 1, 0], ts.foot_rot[:, 0, 0])),
-        ("true_foot_fz", ts.foot_fz), ("true_cop", ts.cop), ("zmp_model", ts.zmp_model),
+        ("true_foot_fz", ts.foot_fz),
+        ("true_cop", ts.cop),
+        ("zmp_model", ts.zmp_model),
     ]
 
 
@@ -68,8 +99,14 @@ def _names(prefix: str, n: int, joint_names: tuple[str, ...]) -> list[str]:
         return [f"fsr_{s}_{k}" for s in _SIDES for k in range(4)]
     if prefix in ("true_foot_fz", "true_foot_yaw") and n == 2:
         return [f"{prefix}_{s}" for s in _SIDES]
-    if n == 2 and prefix in ("true_cop", "zmp_model", "zmp_ref", "zmp_meas", "zmp_des",
-                             "body_shift"):
+    if n == 2 and prefix in (
+        "true_cop",
+        "zmp_model",
+        "zmp_ref",
+        "zmp_meas",
+        "zmp_des",
+        "body_shift",
+    ):
         return [f"{prefix}_{a}" for a in "xy"]
     if n == 1:
         return [prefix]
@@ -113,12 +150,12 @@ class RunLog:
             for (a, b), v in zip(self._true_slices, _true_values(ts), strict=True):
                 row[a:b] = v
         except (ValueError, KeyError, TypeError) as exc:
-            raise ParameterError("row", "the items and sizes fixed by the first row",
-                                 f"{type(exc).__name__}: {exc}") from None
+            raise ParameterError(
+                "row", "the items and sizes fixed by the first row", f"{type(exc).__name__}: {exc}"
+            ) from None
         self._n += 1
 
-    def _first_row(self, obs: Observation, q_cmd: np.ndarray, ref: dict, ts: TrueState
-                   ) -> None:
+    def _first_row(self, obs: Observation, q_cmd: np.ndarray, ref: dict, ts: TrueState) -> None:
         self._ref_keys = tuple(ref)
         groups = [
             [("t", np.array([obs.t]))],
@@ -144,8 +181,7 @@ class RunLog:
         self._ref_slices = slices[3]
         self._true_slices = slices[4]
         self._rows = np.empty((self._capacity, len(cols)))
-        self._rows[0] = np.concatenate([np.ravel(v).astype(float) for g in groups
-                                        for _, v in g])
+        self._rows[0] = np.concatenate([np.ravel(v).astype(float) for g in groups for _, v in g])
         self._n = 1
 
     def __len__(self) -> int:

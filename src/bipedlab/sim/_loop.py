@@ -84,8 +84,7 @@ def run_closed_loop(
     for k in range(1, ticks + 1):
         q_cmd, ref = _command_q(controller.step(obs))
         if q_cmd.shape != (12,) or not np.all(np.isfinite(q_cmd)):
-            raise ParameterError("controller.step(...)", "12 finite joint references [rad]",
-                                 q_cmd)
+            raise ParameterError("controller.step(...)", "12 finite joint references [rad]", q_cmd)
         if runlog is not None:
             runlog.append(obs, q_cmd, ref, sim.true_state())
         obs = sim.step(q_cmd)
@@ -97,5 +96,6 @@ def run_closed_loop(
             break
     wall = time.perf_counter() - start
     sim_time = sim.t - t0
-    return RunResult(status, message, k, sim_time, wall,
-                     sim_time / wall if wall > 0 else float("inf"), runlog)
+    return RunResult(
+        status, message, k, sim_time, wall, sim_time / wall if wall > 0 else float("inf"), runlog
+    )

@@ -19,8 +19,10 @@ GL_IMPORT_ERROR: str | None = None
 try:
     import mujoco
 except Exception as _exc:  # a broken GL backend must not stop simulation
-    GL_IMPORT_ERROR = (f"MUJOCO_GL={os.environ.get('MUJOCO_GL')!r} failed to load "
-                       f"({type(_exc).__name__}: {str(_exc).splitlines()[0] if str(_exc) else ''})")
+    GL_IMPORT_ERROR = (
+        f"MUJOCO_GL={os.environ.get('MUJOCO_GL')!r} failed to load "
+        f"({type(_exc).__name__}: {str(_exc).splitlines()[0] if str(_exc) else ''})"
+    )
     for _k in [k for k in sys.modules if k == "mujoco" or k.startswith("mujoco.")]:
         del sys.modules[_k]
     os.environ["MUJOCO_GL"] = "disable"

@@ -12,8 +12,9 @@ from bipedlab.robots import RobotDescription
 __all__ = ["plot_run"]
 
 
-def plot_run(df, robot: RobotDescription, out_dir: str | Path, *,
-             zmp: np.ndarray | None = None) -> list[Path]:
+def plot_run(
+    df, robot: RobotDescription, out_dir: str | Path, *, zmp: np.ndarray | None = None
+) -> list[Path]:
     """Write ``zmp.png``, ``foot_forces.png``, ``com.png`` and ``foot_height.png``.
 
     Args:

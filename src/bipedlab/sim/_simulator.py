@@ -70,8 +70,9 @@ class SimOptions:
         if self.control_period is not None:
             check_range("control_period", self.control_period, 0.0, 0.1, lo_open=True, unit="s")
         if self.physics_timestep is not None:
-            check_range("physics_timestep", self.physics_timestep, 0.0, 0.01, lo_open=True,
-                        unit="s")
+            check_range(
+                "physics_timestep", self.physics_timestep, 0.0, 0.01, lo_open=True, unit="s"
+            )
 
 
 class Simulator:
@@ -110,8 +111,11 @@ class Simulator:
         self.mass = float(mujoco.mj_getTotalmass(self.model))
         self._lookup()
         self._rng = np.random.default_rng(self.options.seed)
-        lp = desc.noise.foot_lowpass_s if self.options.foot_lowpass_s is None \
+        lp = (
+            desc.noise.foot_lowpass_s
+            if self.options.foot_lowpass_s is None
             else self.options.foot_lowpass_s
+        )
         self._foot_lp = _LowPass(lp, self.control_period)
         self._delay_steps = int(round(self.options.servo_delay_s / self.dt))
         self.reset()
@@ -122,19 +126,23 @@ class Simulator:
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in self.robot.joint_names]
         self._qadr = np.array([m.jnt_qposadr[j] for j in jid])
         self._vadr = np.array([m.jnt_dofadr[j] for j in jid])
-        aid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
-               for n in self.robot.joint_names]
+        aid = [
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.robot.joint_names
+        ]
         if aid != sorted(aid) or aid[0] != 0:
             self._act = np.array(aid)
         else:
             self._act = None  # actuators already in joint order: write ctrl directly
         self._base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
         self._sole_site = np.array(
-            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{s}_sole") for s in LEG_ORDER])
+            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{s}_sole") for s in LEG_ORDER]
+        )
         self._foot_body = np.array(
-            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_foot") for s in LEG_ORDER])
+            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_foot") for s in LEG_ORDER]
+        )
         self._sole_geom = np.array(
-            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{s}_sole_geom") for s in LEG_ORDER])
+            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{s}_sole_geom") for s in LEG_ORDER]
+        )
         self._floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
         self._pyramidal = int(m.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL)
 
@@ -149,22 +157,29 @@ class Simulator:
         self.kind = FootSensorKind(self.robot.foot_sensor)
         if self.kind is FootSensorKind.FSR4:
             self._s_foot = np.concatenate(
-                [sens(f"{s}_fsr{k}") for s in LEG_ORDER for k in range(4)])
+                [sens(f"{s}_fsr{k}") for s in LEG_ORDER for k in range(4)]
+            )
             foot_std = np.full(8, nz.fsr)
             self._fsr_xy = self.robot.fsr_positions  # (2, 4, 2)
         else:
             self._s_foot = np.concatenate(
-                [sens(f"{s}_ft_{q}") for s in LEG_ORDER for q in ("force", "torque")])
+                [sens(f"{s}_ft_{q}") for s in LEG_ORDER for q in ("force", "torque")]
+            )
             foot_std = np.tile(np.r_[np.full(3, nz.force), np.full(3, nz.torque)], 2)
             self._ft_site = np.array(
-                [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{s}_ft") for s in LEG_ORDER])
-            self._sole_plate = np.array([
-                mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_sole_plate")
-                for s in LEG_ORDER])
+                [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{s}_ft") for s in LEG_ORDER]
+            )
+            self._sole_plate = np.array(
+                [
+                    mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_sole_plate")
+                    for s in LEG_ORDER
+                ]
+            )
             # sensor point height above the sole plane [m]
             self._ft_d = self.robot.leg.ankle_to_sole + self.robot.ft_sensor_z
-        self._std = np.r_[foot_std, np.full(3, nz.accel), np.full(3, nz.gyro),
-                          np.full(12, nz.encoder)]
+        self._std = np.r_[
+            foot_std, np.full(3, nz.accel), np.full(3, nz.gyro), np.full(12, nz.encoder)
+        ]
 
     # ------------------------------------------------------------------ state
     @property
@@ -172,8 +187,13 @@ class Simulator:
         """Simulation time [s]."""
         return float(self.data.time)
 
-    def reset(self, q: np.ndarray | None = None, *, settle_s: float = 0.0,
-              base_xy: tuple[float, float] = (0.0, 0.0)) -> Observation:
+    def reset(
+        self,
+        q: np.ndarray | None = None,
+        *,
+        settle_s: float = 0.0,
+        base_xy: tuple[float, float] = (0.0, 0.0),
+    ) -> Observation:
         """Put the robot at rest with joint angles ``q`` (default: the robot's standing
         posture), both soles flat on the floor, servos holding ``q``.
 
@@ -272,9 +292,9 @@ class Simulator:
             e = self._rng.standard_normal(self._std.shape[0]) * self._std
             nf = foot.shape[0]
             foot += e[:nf]
-            acc += e[nf:nf + 3]
-            gyro += e[nf + 3:nf + 6]
-            q += e[nf + 6:]
+            acc += e[nf : nf + 3]
+            gyro += e[nf + 3 : nf + 6]
+            q += e[nf + 6 :]
         foot = np.asarray(self._foot_lp.step(foot))
         if self.kind is FootSensorKind.FSR4:
             fsr = foot.reshape(2, 4)
@@ -287,8 +307,7 @@ class Simulator:
             torque = np.zeros((2, 3))
             torque[:, 0] = (fsr * xy[:, :, 1]).sum(axis=1)
             torque[:, 1] = -(fsr * xy[:, :, 0]).sum(axis=1)
-            return Observation(self.t, q, d.qvel[self._vadr], acc, gyro, force, torque,
-                               fsr=fsr)
+            return Observation(self.t, q, d.qvel[self._vadr], acc, gyro, force, torque, fsr=fsr)
         ft = foot.reshape(2, 6)
         # MuJoCo's force/torque sensors give the wrench the sole plate (child) exerts on the
         # ankle (parent) side... expressed in the sole-plate site frame; rotate into the foot
@@ -302,8 +321,9 @@ class Simulator:
         torque = tau.copy()
         torque[:, 0] -= dz * f[:, 1]
         torque[:, 1] += dz * f[:, 0]
-        return Observation(self.t, q, d.qvel[self._vadr], acc, gyro, f.copy(), torque,
-                           ft_force=f, ft_torque=tau)
+        return Observation(
+            self.t, q, d.qvel[self._vadr], acc, gyro, f.copy(), torque, ft_force=f, ft_torque=tau
+        )
 
     @property
     def _xmat_foot(self) -> np.ndarray:
@@ -330,10 +350,12 @@ class Simulator:
             F = (P - prev[1]) / T + np.array([0.0, 0.0, self.mass * _G])
             N = (L - prev[2]) / T  # about the (moving) CoM; the c x P correction vanishes
             if F[2] > 1e-6 * self.mass * _G:
-                self._zmp_model = np.array([
-                    c_mid[0] - (N[1] + c_mid[2] * F[0]) / F[2],
-                    c_mid[1] - (c_mid[2] * F[1] - N[0]) / F[2],
-                ])
+                self._zmp_model = np.array(
+                    [
+                        c_mid[0] - (N[1] + c_mid[2] * F[0]) / F[2],
+                        c_mid[1] - (c_mid[2] * F[1] - N[0]) / F[2],
+                    ]
+                )
             else:
                 self._zmp_model = np.full(2, np.nan)
         self._prev_momentum = (c, P, L)
@@ -358,17 +380,20 @@ class Simulator:
         if self._pyramidal and (con.dim == 3).all() and (adr >= 0).all():
             f = d.efc_force[adr[:, None] + _PYR4]
             mu = con.friction
-            fvert = np.abs(f.sum(axis=1) * frame[:, 2]
-                           + mu[:, 0] * (f[:, 0] - f[:, 1]) * frame[:, 5]
-                           + mu[:, 1] * (f[:, 2] - f[:, 3]) * frame[:, 8])
+            fvert = np.abs(
+                f.sum(axis=1) * frame[:, 2]
+                + mu[:, 0] * (f[:, 0] - f[:, 1]) * frame[:, 5]
+                + mu[:, 1] * (f[:, 2] - f[:, 3]) * frame[:, 8]
+            )
         else:
             fvert = np.zeros(ncon)
             buf = np.zeros(6)
             for i in range(ncon):
                 if adr[i] >= 0:
                     mujoco.mj_contactForce(m, d, i, buf)
-                    fvert[i] = abs(frame[i, 2] * buf[0] + frame[i, 5] * buf[1]
-                                   + frame[i, 8] * buf[2])
+                    fvert[i] = abs(
+                        frame[i, 2] * buf[0] + frame[i, 5] * buf[1] + frame[i, 8] * buf[2]
+                    )
         g0, g1 = geom[:, 0], geom[:, 1]
         fl = self._floor
         fvert *= (g0 == fl) | (g1 == fl)
@@ -430,8 +455,13 @@ class Simulator:
         """CoM height of the robot in its standing posture [m] (computed, model at reset)."""
         return float(self.data.subtree_com[self._base][2])
 
-    def fell(self, *, tilt_limit: float = 0.8, height_ratio: float = 0.6,
-             nominal_height: float | None = None) -> bool:
+    def fell(
+        self,
+        *,
+        tilt_limit: float = 0.8,
+        height_ratio: float = 0.6,
+        nominal_height: float | None = None,
+    ) -> bool:
         """Whether the robot has fallen: body tilted more than ``tilt_limit`` [rad] or the
         body origin below ``height_ratio`` of ``nominal_height`` (default the standing height)."""
         d = self.data

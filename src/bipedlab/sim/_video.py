@@ -15,8 +15,10 @@ from bipedlab.sim._mj import mujoco
 
 __all__ = ["VideoRecorder", "video_available"]
 
-_HOW = ("install an OpenGL backend (EGL: apt-get install libegl1 libgl1, or OSMesa: "
-        "apt-get install libosmesa6) and set MUJOCO_GL=egl or MUJOCO_GL=osmesa")
+_HOW = (
+    "install an OpenGL backend (EGL: apt-get install libegl1 libgl1, or OSMesa: "
+    "apt-get install libosmesa6) and set MUJOCO_GL=egl or MUJOCO_GL=osmesa"
+)
 _STATUS: tuple[bool, str] | None = None
 
 
@@ -35,8 +37,10 @@ def video_available() -> tuple[bool, str]:
             _STATUS = (True, "")
         except Exception as exc:  # any backend failure means: no video
             first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            _STATUS = (False, f"no video: OpenGL backend MUJOCO_GL={backend!r} unavailable "
-                              f"({first}); {_HOW}")
+            _STATUS = (
+                False,
+                f"no video: OpenGL backend MUJOCO_GL={backend!r} unavailable ({first}); {_HOW}",
+            )
     return _STATUS
 
 
@@ -50,8 +54,9 @@ class VideoRecorder:
         width, height: Frame size [pixels].
     """
 
-    def __init__(self, sim, path: str | Path, *, fps: int = 25, width: int = 480,
-                 height: int = 360) -> None:
+    def __init__(
+        self, sim, path: str | Path, *, fps: int = 25, width: int = 480, height: int = 360
+    ) -> None:
         import imageio.v2 as imageio
 
         self.path = Path(path)
@@ -66,8 +71,9 @@ class VideoRecorder:
         self._cam.distance = 2.8 * sim.robot.height
         self._cam.azimuth = 120.0
         self._cam.elevation = -15.0
-        self._writer = imageio.get_writer(str(self.path), fps=fps, codec="libx264",
-                                          quality=6, macro_block_size=8)
+        self._writer = imageio.get_writer(
+            str(self.path), fps=fps, codec="libx264", quality=6, macro_block_size=8
+        )
         self._next = 0.0
         self.frames = 0
 

@@ -45,8 +45,14 @@ _EDGE_TOL = 1e-6
 def hrp2lr_gait(n_steps: int = 20) -> tuple[FootstepPlan, SwingProfile]:
     """bipedlab's HRP-2LR walking gait: 10 cm steps, 12 cm width (the hip spacing of Table I),
     0.8 s single and 0.2 s double support (10 cm/s), 25 ms contact window, 3 cm lift."""
-    plan = FootstepPlan(step_length=0.10, step_width=0.12, t_single=0.80, t_double=0.20,
-                        n_steps=n_steps, t_contact=0.025)
+    plan = FootstepPlan(
+        step_length=0.10,
+        step_width=0.12,
+        t_single=0.80,
+        t_double=0.20,
+        n_steps=n_steps,
+        t_contact=0.025,
+    )
     return plan, SwingProfile(lift_height=0.03, touchdown_velocity=0.0)
 
 
@@ -57,8 +63,14 @@ def gait_for(robot: RobotDescription, n_steps: int) -> tuple[FootstepPlan, Swing
     if robot.name == "hrp2lr":
         return hrp2lr_gait(n_steps)
     leg = robot.leg.leg_length
-    plan = FootstepPlan(step_length=0.15 * leg, step_width=2 * robot.leg.hip_offset_y,
-                        t_single=0.8, t_double=0.2, n_steps=n_steps, t_contact=0.025)
+    plan = FootstepPlan(
+        step_length=0.15 * leg,
+        step_width=2 * robot.leg.hip_offset_y,
+        t_single=0.8,
+        t_double=0.2,
+        n_steps=n_steps,
+        t_contact=0.025,
+    )
     return plan, SwingProfile(lift_height=0.08 * leg)
 
 
@@ -119,8 +131,9 @@ class WalkResult:
         }
 
 
-def zmp_statistics(df, robot: RobotDescription, *, contact_force: float | None = None
-                   ) -> dict[str, np.ndarray | float]:
+def zmp_statistics(
+    df, robot: RobotDescription, *, contact_force: float | None = None
+) -> dict[str, np.ndarray | float]:
     """Measured ZMP (world) from a run log and its position in the support polygon.
 
     The per-foot CoP comes from the logged foot wrenches; it is placed in the world with the
@@ -159,9 +172,15 @@ def zmp_statistics(df, robot: RobotDescription, *, contact_force: float | None =
     for i in range(n):
         if not np.all(np.isfinite(zmp[i])):
             continue
-        feet = [(df[f"true_foot_pos_{s}_x"].iat[i], df[f"true_foot_pos_{s}_y"].iat[i],
-                 df[f"true_foot_yaw_{s}"].iat[i])
-                for s in ("left", "right") if df[f"true_foot_fz_{s}"].iat[i] > thr / 2]
+        feet = [
+            (
+                df[f"true_foot_pos_{s}_x"].iat[i],
+                df[f"true_foot_pos_{s}_y"].iat[i],
+                df[f"true_foot_yaw_{s}"].iat[i],
+            )
+            for s in ("left", "right")
+            if df[f"true_foot_fz_{s}"].iat[i] > thr / 2
+        ]
         if not feet:
             continue
         poly = support_polygon(feet, size, sole_offset=(robot.sole.x_offset, 0.0))
@@ -169,8 +188,12 @@ def zmp_statistics(df, robot: RobotDescription, *, contact_force: float | None =
     valid = np.isfinite(margin)
     # a CoP from forces at the polygon's own corners lies on its edge up to rounding: 1 um
     ratio = float(np.mean(margin[valid] >= -_EDGE_TOL)) if valid.any() else 0.0
-    return {"zmp": zmp, "margin": margin, "inside_ratio": ratio,
-            "min_margin": float(np.min(margin[valid])) if valid.any() else float("nan")}
+    return {
+        "zmp": zmp,
+        "margin": margin,
+        "inside_ratio": ratio,
+        "min_margin": float(np.min(margin[valid])) if valid.any() else float("nan"),
+    }
 
 
 def walk(
@@ -247,8 +270,11 @@ def walk(
     touchdowns = [fh.t_touchdown for fh in plan.footholds() if fh.step > 0]
     steps_done = sum(1 for td in touchdowns if td <= t_end + 1e-9) if fell else plan.n_steps
     df = run.log.to_frame() if run.log is not None else None
-    stats = zmp_statistics(df, desc) if df is not None and len(df) else {
-        "inside_ratio": 0.0, "min_margin": float("nan"), "zmp": np.zeros((0, 2))}
+    stats = (
+        zmp_statistics(df, desc)
+        if df is not None and len(df)
+        else {"inside_ratio": 0.0, "min_margin": float("nan"), "zmp": np.zeros((0, 2))}
+    )
     if df is not None and len(df):
         e = stats["zmp"] - df[["zmp_ref_x", "zmp_ref_y"]].to_numpy()
         ok = np.all(np.isfinite(e), axis=1)
@@ -256,11 +282,18 @@ def walk(
     else:
         rms = float("nan")
     res = WalkResult(
-        robot=desc.name, pattern=pattern, steps_planned=plan.n_steps, steps_done=steps_done,
-        fell=fell, distance_m=float(com1[0] - com0[0]),
+        robot=desc.name,
+        pattern=pattern,
+        steps_planned=plan.n_steps,
+        steps_done=steps_done,
+        fell=fell,
+        distance_m=float(com1[0] - com0[0]),
         zmp_inside_ratio=float(stats["inside_ratio"]),
-        zmp_min_margin_m=float(stats["min_margin"]), zmp_tracking_rms_m=rms,
-        realtime_factor=run.realtime_factor, run=run, video_message=video_message,
+        zmp_min_margin_m=float(stats["min_margin"]),
+        zmp_tracking_rms_m=rms,
+        realtime_factor=run.realtime_factor,
+        run=run,
+        video_message=video_message,
     )
     if recorder is not None:
         res.video_path = recorder.path

@@ -18,22 +18,25 @@ __all__ = ["com_in_body"]
 def _rx(a: np.ndarray) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     o, z = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1),
-                     np.stack([z, s, c], -1)], -2)
+    return np.stack(
+        [np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2
+    )
 
 
 def _ry(a: np.ndarray) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     o, z = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1),
-                     np.stack([-s, z, c], -1)], -2)
+    return np.stack(
+        [np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2
+    )
 
 
 def _rz(a: np.ndarray) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     o, z = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1),
-                     np.stack([z, z, o], -1)], -2)
+    return np.stack(
+        [np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2
+    )
 
 
 def com_in_body(robot: RobotDescription, q: np.ndarray) -> np.ndarray:
@@ -58,7 +61,7 @@ def com_in_body(robot: RobotDescription, q: np.ndarray) -> np.ndarray:
         plate_c = np.array([s.x_offset, s.y_offset, -leg.ankle_to_sole + s.thickness / 2])
     for j, side in enumerate(LEG_ORDER):
         sg = side_sign(side)
-        qq = q2[:, 6 * j:6 * j + 6]
+        qq = q2[:, 6 * j : 6 * j + 6]
         R1 = _rz(qq[:, 0])
         R2 = R1 @ _rx(qq[:, 1])
         R3 = R2 @ _ry(qq[:, 2])

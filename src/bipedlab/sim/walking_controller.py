@@ -96,14 +96,21 @@ class WalkingControllerParams:
         """Feedback off: CoM-corrected pattern playback only (the walker before the
         stabiliser; kept as a baseline)."""
         omega = math.sqrt(_G / pattern_com_height(robot))
-        off = WalkingStabilizerParams(omega=omega, k_zmp=0.0, k_dcm=0.0, t_bias=1.0,
-                                      max_shift=0.25 * robot.sole.length, foot_damping=0.0,
-                                      dt=robot.control_period)
+        off = WalkingStabilizerParams(
+            omega=omega,
+            k_zmp=0.0,
+            k_dcm=0.0,
+            t_bias=1.0,
+            max_shift=0.25 * robot.sole.length,
+            foot_damping=0.0,
+            dt=robot.control_period,
+        )
         return cls(stabilizer=off, min_force=0.04 * robot.mass * _G)
 
     @classmethod
-    def for_robot(cls, robot: RobotDescription, *, com_height: float | None = None
-                  ) -> WalkingControllerParams:
+    def for_robot(
+        cls, robot: RobotDescription, *, com_height: float | None = None
+    ) -> WalkingControllerParams:
         """Gains derived from ``robot`` by :meth:`WalkingStabilizerParams.design`
         (docs/robots.md): stiffnesses from :func:`robot_stiffness`, the rocking mode damped to
         zeta = 0.3, foot-torque time constant 50 ms, recovery 0.2 s, DCM rate = omega.
@@ -116,8 +123,13 @@ class WalkingControllerParams:
             com_height = pattern_com_height(robot)
         ankle, rock = robot_stiffness(robot)
         d = WalkingStabilizerParams.design(
-            com_height=com_height, mass=robot.mass, dt=robot.control_period,
-            ankle_stiffness=ankle, rocking_stiffness=rock, sole_length=robot.sole.length)
+            com_height=com_height,
+            mass=robot.mass,
+            dt=robot.control_period,
+            ankle_stiffness=ankle,
+            rocking_stiffness=rock,
+            sole_length=robot.sole.length,
+        )
         return cls(stabilizer=d, min_force=0.04 * robot.mass * _G)
 
 
@@ -136,8 +148,14 @@ class WalkingController:
     ``foot_p``, ``foot_R``, ``q_ff``, and per tick ``shift`` (2,) and ``foot_rot`` (2, 2).
     """
 
-    def __init__(self, robot: RobotDescription, pattern, params: WalkingControllerParams | None
-                 = None, *, control_period: float | None = None) -> None:
+    def __init__(
+        self,
+        robot: RobotDescription,
+        pattern,
+        params: WalkingControllerParams | None = None,
+        *,
+        control_period: float | None = None,
+    ) -> None:
         self.robot = robot
         self.pattern = pattern
         dt = robot.control_period if control_period is None else control_period
@@ -148,15 +166,19 @@ class WalkingController:
         self.dt = dt
         prm = self.params
         if abs(prm.stabilizer.dt - dt) > 1e-12:
-            raise ParameterError("params.stabilizer.dt", f"the control period {dt:g} s",
-                                 prm.stabilizer.dt)
+            raise ParameterError(
+                "params.stabilizer.dt", f"the control period {dt:g} s", prm.stabilizer.dt
+            )
         self.stabilizer_params = prm.stabilizer
         sole = robot.sole
         # CoP targets stay 1 cm (hansaram7: 20 % of the half size) inside the sole edges
-        cop_lim = (max(0.0, min(0.8 * sole.length / 2, sole.length / 2 - 0.01)),
-                   max(0.0, min(0.8 * sole.width / 2, sole.width / 2 - 0.01)))
-        self.stabilizer = WalkingStabilizer(self.stabilizer_params, cop_limit=cop_lim,
-                                            min_force=prm.min_force)
+        cop_lim = (
+            max(0.0, min(0.8 * sole.length / 2, sole.length / 2 - 0.01)),
+            max(0.0, min(0.8 * sole.width / 2, sole.width / 2 - 0.01)),
+        )
+        self.stabilizer = WalkingStabilizer(
+            self.stabilizer_params, cop_limit=cop_lim, min_force=prm.min_force
+        )
         self._prepare()
         self.reset()
 
@@ -168,12 +190,12 @@ class WalkingController:
         self.body_R = np.stack([rpy_to_matrix(*r) for r in pat.body_rpy])
         self.foot_p = np.stack([pat.foot_pos[s] for s in LEG_ORDER], axis=1)  # (n, 2, 3)
         self.foot_R = np.stack(
-            [np.stack([rpy_to_matrix(*r) for r in pat.foot_rpy[s]]) for s in LEG_ORDER], axis=1)
+            [np.stack([rpy_to_matrix(*r) for r in pat.foot_rpy[s]]) for s in LEG_ORDER], axis=1
+        )
         self.support = np.stack([pat.support[s] for s in LEG_ORDER], axis=1)
         self.zmp_ref = np.asarray(pat.zmp_ref, float)
         self._com_ref = np.asarray(pat.com, float)
-        self._phase = np.stack([np.asarray(pat.phase[s], float) for s in ("left", "right")],
-                               axis=1)
+        self._phase = np.stack([np.asarray(pat.phase[s], float) for s in ("left", "right")], axis=1)
         if self.params.com_iterations > 0:
             # start from the CoM offset of the standing posture, then iterate
             c0 = com_in_body(robot, robot.standing_joint_angles())
@@ -197,9 +219,13 @@ class WalkingController:
         for i in range(self.n):
             Rb = self.body_R[i]
             for j, side in enumerate(LEG_ORDER):
-                q[i, 6 * j:6 * j + 6] = leg_ik(
-                    geom, Rb.T @ (self.foot_p[i, j] - body[i]), Rb.T @ self.foot_R[i, j], side,
-                    clamp=clamp)
+                q[i, 6 * j : 6 * j + 6] = leg_ik(
+                    geom,
+                    Rb.T @ (self.foot_p[i, j] - body[i]),
+                    Rb.T @ self.foot_R[i, j],
+                    side,
+                    clamp=clamp,
+                )
         return q
 
     # ------------------------------------------------------------------ per tick
@@ -250,8 +276,15 @@ class WalkingController:
         self.k += 1
         zmp, _, _ = self.measured_zmp(obs, i)
         zr = self.zmp_ref[i]
-        corr = self.stabilizer.step(zmp, zr, obs.foot_torque, obs.foot_force[:, 2],
-                                    self.foot_p[i], self.foot_R[i], self.support[i])
+        corr = self.stabilizer.step(
+            zmp,
+            zr,
+            obs.foot_torque,
+            obs.foot_force[:, 2],
+            self.foot_p[i],
+            self.foot_R[i],
+            self.support[i],
+        )
         self.shift = corr.body_shift
         self.foot_rot = corr.foot_rotation
         # IK only when some correction is active; else the precomputed angles
@@ -267,8 +300,9 @@ class WalkingController:
                 r = self.foot_rot[j]
                 if r[0] != 0.0 or r[1] != 0.0:
                     Rf = Rf @ rot_x(r[0]) @ rot_y(r[1])
-                q[6 * j:6 * j + 6] = leg_ik(geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf,
-                                            side, clamp=True)
+                q[6 * j : 6 * j + 6] = leg_ik(
+                    geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True
+                )
         else:
             q = self.q_ff[i]
         ref = {

@@ -285,8 +285,12 @@ def validate_backend_args(executor: str, *, workers: int | None, scheduler: str 
     if executor not in ("local", "dask"):
         raise ParameterError("executor", "'local' or 'dask'", executor)
     if executor == "local" and scheduler:
-        raise ParameterError("scheduler", "no scheduler address with --executor local", scheduler,
-                             hint="use --executor dask")
+        raise ParameterError(
+            "scheduler",
+            "no scheduler address with --executor local",
+            scheduler,
+            hint="use --executor dask",
+        )
 
 
 def make_backend(executor: str, *, workers: int | None, scheduler: str | None) -> Any:
