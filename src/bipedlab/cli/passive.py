@@ -5,14 +5,28 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from bipedlab._errors import ParameterError, StateError
+from bipedlab._errors import ParameterError
+from bipedlab.cli._args import (
+    Progress,
+    check_out_dir,
+    finite,
+    floats,
+    int_in,
+    nonempty,
+    nonempty_path,
+)
+
+#: Most strides ``passive simulate`` accepts: a million strides of the kneed walker take about
+#: 3 minutes on one core (0.17 ms a stride), shown with progress; the heel-strike states are
+#: kept only with ``--out``.
+MAX_STRIDES = 1_000_000
+#: Strides simulated per call of ``PassiveModel.simulate`` (progress is updated between them).
+STRIDE_CHUNK = 2_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,7 +49,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             help="override a parameter (repeatable), e.g. --set m_h=12",
         )
         q.add_argument("--json", action="store_true", help="print one JSON object")
-        q.add_argument("--out", type=Path, default=None, help="write figures and data here")
+        q.add_argument(
+            "--out", type=nonempty_path, default=None, help="write figures and data here"
+        )
 
     q = ps.add_parser("models", help="list the named models and parameter sets")
     q.add_argument("--json", action="store_true")
@@ -53,7 +69,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument(
         "--state", default=None, help="full state just after heel strike, comma separated"
     )
-    q.add_argument("--strides", type=int, required=True, help="number of strides")
+    q.add_argument(
+        "--strides",
+        type=int,
+        required=True,
+        help=f"number of strides, 1 to {MAX_STRIDES} (progress shown on stderr for long runs)",
+    )
     q.set_defaults(func=_simulate)
 
     q = ps.add_parser("continue", help="continue the gait in a parameter; detect period doubling")
@@ -93,14 +114,23 @@ def register(sub: argparse._SubParsersAction) -> None:
 # --- helpers ----------------------------------------------------------------------------------
 
 
-def _floats(text: str, name: str) -> list[float]:
-    try:
-        vals = [float(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise StateError(name, "comma-separated numbers", text) from None
-    if not vals or not all(math.isfinite(v) for v in vals):
-        raise StateError(name, "comma-separated finite numbers", text)
+def _guess(text: str | None, model, name: str = "--guess") -> list[float] | None:
+    """Section coordinates or a full state, checked for their count."""
+    counts = tuple(sorted({len(model.section_names), len(model.state_names)}))
+    return floats(text, name, count=counts)
+
+
+def _state(text: str | None, model, name: str = "--state") -> list[float] | None:
+    vals = floats(text, name, count=len(model.state_names))
+    if vals is not None:
+        model.check_state(vals, name=name)
     return vals
+
+
+def _out(args) -> None:
+    """Check ``--out`` before any work starts."""
+    if args.out is not None:
+        check_out_dir(args.out)
 
 
 def _overrides(items: list[str]) -> dict[str, Any]:
@@ -147,22 +177,6 @@ def _gait_json(model, gait) -> dict[str, Any]:
     }
 
 
-def _progress(desc: str):
-    from tqdm import tqdm
-
-    bar = None
-
-    def cb(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = tqdm(total=total, desc=desc, file=sys.stderr, leave=False)
-        bar.update(done - bar.n)
-        if done >= total:
-            bar.close()
-
-    return cb
-
-
 def _write_json(path: Path, obj: Any) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(obj, indent=2, default=float))
@@ -187,7 +201,8 @@ def _gait(args) -> int:
     from bipedlab.passive import GaitNotFound
 
     model = _model(args)
-    guess = _floats(args.guess, "--guess") if args.guess else None
+    guess = _guess(args.guess, model)
+    _out(args)
     gait = model.find_gait(guess)
     if isinstance(gait, GaitNotFound):
         msg = {"model": model.name, "slope_rad": model.slope, "found": False, "reason": gait.reason}
@@ -241,32 +256,73 @@ def _gait_outputs(model, gait, out: Path) -> None:
     _write_json(out / "gait.json", _gait_json(model, gait))
 
 
+def _simulate_chunked(model, state, strides: int, *, keep_states: bool, progress) -> dict:
+    """``model.simulate`` in chunks of :data:`STRIDE_CHUNK` strides, each from the last state.
+
+    Strides are independent given the state at heel strike, so the chunks give the same strides
+    as one call; between chunks ``progress(done, strides)`` is called. The heel-strike states are
+    kept only if ``keep_states`` (memory stays flat otherwise).
+    """
+    done = 0
+    t_total = 0.0
+    sum_period = sum_step = 0.0
+    kept: list[np.ndarray] = []
+    x = state
+    while True:
+        n = min(STRIDE_CHUNK, strides - done)
+        res = model.simulate(x, strides=n)
+        if keep_states:
+            kept.append(res.states if not kept else res.states[1:])
+        k = res.strides_completed
+        sum_period += float(np.sum(res.periods))
+        sum_step += float(np.sum(res.step_lengths))
+        fail_t = None if res.time_of_failure is None else t_total + res.time_of_failure
+        t_total += float(np.sum(res.periods))
+        done += k
+        x = res.final_state
+        progress(done, strides)
+        if done >= strides or k < n or not res.status.ok:
+            break
+    return {
+        "status": res.status,
+        "message": res.message,
+        "strides_completed": done,
+        "final_state": np.asarray(res.final_state, dtype=float),
+        "time_of_failure": fail_t,
+        "mean_period": sum_period / done if done else None,
+        "mean_step_length": sum_step / done if done else None,
+        "states": np.concatenate(kept) if keep_states else None,
+    }
+
+
 def _simulate(args) -> int:
+    strides = int_in(args.strides, "--strides", 1, MAX_STRIDES)
     model = _model(args)
-    state = _floats(args.state, "--state") if args.state else None
-    if state is not None:
-        model.check_state(state, name="--state")
-    res = model.simulate(state, strides=args.strides)
+    state = _state(args.state, model)
+    _out(args)
+    with Progress("strides") as progress:
+        res = _simulate_chunked(
+            model, state, strides, keep_states=args.out is not None, progress=progress
+        )
     out = {
         "model": model.name,
-        "status": res.status.value,
-        "message": res.message,
-        "strides_requested": args.strides,
-        "strides_completed": res.strides_completed,
+        "status": res["status"].value,
+        "message": res["message"],
+        "strides_requested": strides,
+        "strides_completed": res["strides_completed"],
         "final_state": {
             "names": list(model.state_names),
-            "values": [float(v) for v in res.final_state],
+            "values": [float(v) for v in res["final_state"]],
         },
-        "time_of_failure": res.time_of_failure,
+        "time_of_failure": res["time_of_failure"],
         "time_unit": model.time_unit,
-        "mean_period": float(np.mean(res.periods)) if len(res.periods) else None,
-        "mean_step_length": float(np.mean(res.step_lengths)) if len(res.step_lengths) else None,
+        "mean_period": res["mean_period"],
+        "mean_step_length": res["mean_step_length"],
     }
     if args.out:
         import pandas as pd
 
-        args.out.mkdir(parents=True, exist_ok=True)
-        pd.DataFrame(res.states, columns=list(model.state_names)).to_csv(
+        pd.DataFrame(res["states"], columns=list(model.state_names)).to_csv(
             args.out / "heel_strike_states.csv", index_label="stride"
         )
         _write_json(args.out / "simulation.json", out)
@@ -274,12 +330,13 @@ def _simulate(args) -> int:
         print(json.dumps(out))
     else:
         print(
-            f"{model.name}: {res.status.value} after {res.strides_completed}/{args.strides} strides ({res.message})"
+            f"{model.name}: {out['status']} after {out['strides_completed']}/{strides} strides "
+            f"({out['message']})"
         )
         print(
             "  final state: "
             + ", ".join(
-                f"{n}={v:.6g}" for n, v in zip(model.state_names, res.final_state, strict=True)
+                f"{n}={v:.6g}" for n, v in zip(model.state_names, res["final_state"], strict=True)
             )
         )
     return 0
@@ -288,17 +345,21 @@ def _simulate(args) -> int:
 def _continue(args) -> int:
     from bipedlab.passive.continuation import continue_gait
 
+    start = finite(args.start, "--from")
+    stop = finite(args.stop, "--to")
+    steps = int_in(args.steps, "--steps", 1, 100_000)
+    if np.any(np.diff(np.linspace(start, stop, steps + 1)) == 0.0):
+        raise ParameterError(
+            "--to", f"a value far enough from --from ({start!r}) for {steps} distinct steps", stop
+        )
     model = _model(args)
-    guess = _floats(args.guess, "--guess") if args.guess else None
-    res = continue_gait(
-        model,
-        args.param,
-        args.start,
-        args.stop,
-        steps=args.steps,
-        guess=guess,
-        progress=_progress("continuation"),
-    )
+    nonempty(args.param, "--param", "a parameter name")
+    guess = _guess(args.guess, model)
+    _out(args)
+    with Progress("continuation") as progress:
+        res = continue_gait(
+            model, args.param, start, stop, steps=steps, guess=guess, progress=progress
+        )
     rows = res.rows()
     summary = {
         "model": model.name,
@@ -333,31 +394,46 @@ def _basin(args) -> int:
     from bipedlab.passive.basin import basin_slice
 
     model = _model(args)
+    axes = tuple(a.strip() for a in args.axes.split(",")) if args.axes is not None else None
+    if axes is not None and (len(axes) != 2 or not all(axes) or axes[0] == axes[1]):
+        raise ParameterError(
+            "--axes", f"two different names from {', '.join(model.section_names)}", args.axes
+        )
+    if axes is not None:
+        for a in axes:
+            if a not in model.section_names:
+                raise ParameterError(
+                    "--axes", f"names from {', '.join(model.section_names)}", args.axes
+                )
+    xr = floats(args.x_range, "--x-range", count=2)
+    yr = floats(args.y_range, "--y-range", count=2)
+    for name, r, text in (("--x-range", xr, args.x_range), ("--y-range", yr, args.y_range)):
+        if r is not None and not r[0] < r[1]:
+            raise ParameterError(name, "A,B with A < B", text)
+    n = int_in(args.n, "--n", 2, 4000)
+    strides = int_in(args.strides, "--strides", 1, 10_000)
+    if args.workers is not None:
+        int_in(args.workers, "--workers", 1)
+    nonempty(args.scheduler, "--scheduler", "an address such as tcp://host:8786")
+    _out(args)
     gait = model.find_gait()
     if isinstance(gait, GaitNotFound):
         print(f"no gait found for {model.name}: {gait.reason}")
         return 1
-    axes = tuple(args.axes.split(",")) if args.axes else None
-    if axes is not None and len(axes) != 2:
-        raise ParameterError("--axes", "two comma-separated section coordinates", args.axes)
-    xr = _floats(args.x_range, "--x-range") if args.x_range else None
-    yr = _floats(args.y_range, "--y-range") if args.y_range else None
-    for name, r in (("--x-range", xr), ("--y-range", yr)):
-        if r is not None and len(r) != 2:
-            raise ParameterError(name, "A,B", r)
-    b = basin_slice(
-        model,
-        gait,
-        axes=axes,
-        x_range=xr,
-        y_range=yr,
-        n=args.n,
-        strides=args.strides,
-        workers=args.workers,
-        executor=args.executor,
-        scheduler=args.scheduler,
-        progress=_progress("basin rows"),
-    )
+    with Progress("basin rows") as progress:
+        b = basin_slice(
+            model,
+            gait,
+            axes=axes,
+            x_range=xr,
+            y_range=yr,
+            n=n,
+            strides=strides,
+            workers=args.workers,
+            executor=args.executor,
+            scheduler=args.scheduler,
+            progress=progress,
+        )
     summary = {
         "model": model.name,
         "axes": list(b.axes),
@@ -400,7 +476,8 @@ def _animate(args) -> int:
     from bipedlab.passive.trajectory import walk
 
     model = _model(args)
-    state = _floats(args.state, "--state") if args.state else None
+    state = _state(args.state, model)
+    _out(args)
     tr = walk(model, state, strides=args.strides)
     out = args.out or Path(".")
     path = animate(model, tr, out / f"{model.name.replace(':', '_')}.{args.format}")

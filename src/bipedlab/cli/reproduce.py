@@ -7,6 +7,8 @@ import json
 import time
 from pathlib import Path
 
+from bipedlab.cli._args import check_out_dir, nonempty_path
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     from bipedlab.experiments.registry import PAPERS
@@ -21,18 +23,28 @@ def register(sub: argparse._SubParsersAction) -> None:
         "papers", nargs="*", metavar="PAPER", help=f"any of {', '.join(PAPERS)} (default: all)"
     )
     p.add_argument(
-        "--out", type=Path, default=Path("results"), help="output directory (default: results)"
+        "--out",
+        type=nonempty_path,
+        default=Path("results"),
+        help="output directory (default: results)",
     )
     p.add_argument("--quick", action="store_true", help="shortened runs (as CI uses)")
     p.set_defaults(func=_run)
 
 
 def _run(args: argparse.Namespace) -> int:
+    from bipedlab._errors import ParameterError
     from bipedlab.experiments import registry
 
     papers = args.papers or list(registry.PAPERS)
     for paper in papers:  # validate all names before the long work starts
         registry.get(paper)
+    check_out_dir(args.out)  # a file, a read-only or uncreatable folder: one line, before work
+    for paper in papers:
+        if (args.out / paper).exists() and not (args.out / paper).is_dir():
+            raise ParameterError(
+                "--out", "a folder", str(args.out), hint=f"{args.out / paper} is a file"
+            )
     summaries = {}
     for paper in papers:
         t0 = time.perf_counter()

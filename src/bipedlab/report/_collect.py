@@ -28,6 +28,8 @@ class Contents:
         metrics: ``metrics.json`` / ``summary.json`` files with their parsed content.
         tables: Parquet or CSV data files outside a sweep's ``results/``.
         configs: Configuration files with their text.
+        skipped: Files that looked like inputs but could not be used, with the reason (a
+            corrupt ``metrics.json``, an unreadable configuration, a broken ``manifest.json``).
     """
 
     root: Path
@@ -37,6 +39,18 @@ class Contents:
     metrics: list[tuple[Path, Any]] = field(default_factory=list)
     tables: list[Path] = field(default_factory=list)
     configs: list[tuple[Path, str]] = field(default_factory=list)
+    skipped: list[tuple[Path, str]] = field(default_factory=list)
+
+
+def _why(exc: Exception) -> str:
+    """A short reason for an unreadable file."""
+    if isinstance(exc, UnicodeDecodeError):
+        return "not UTF-8 text"
+    if isinstance(exc, json.JSONDecodeError):
+        return f"not valid JSON ({exc.msg} at line {exc.lineno} column {exc.colno})"
+    if isinstance(exc, OSError):
+        return f"cannot be read ({exc.strerror or exc})"
+    return str(exc)
 
 
 def _walk(root: Path) -> list[Path]:
@@ -74,11 +88,14 @@ def collect(root: str | Path) -> Contents:
     manifest = root / "manifest.json"
     if manifest.is_file():
         try:
-            m = json.loads(manifest.read_text())
-            if str(m.get("format", "")).startswith("bipedlab-sweep"):
+            m = json.loads(manifest.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            c.skipped.append((Path(manifest.name), _why(exc)))
+        else:
+            if not isinstance(m, dict):
+                c.skipped.append((Path(manifest.name), "not a JSON object"))
+            elif str(m.get("format", "")).startswith("bipedlab-sweep"):
                 c.sweep_manifest = m
-        except (OSError, ValueError):
-            pass
     sweep_results = (root / "results").resolve() if c.sweep_manifest else None
     for p in _walk(root):
         rel = p.relative_to(root)
@@ -92,14 +109,14 @@ def collect(root: str | Path) -> Contents:
             c.videos.append(rel)
         elif name in METRICS_NAMES:
             try:
-                c.metrics.append((rel, json.loads(p.read_text())))
+                c.metrics.append((rel, json.loads(p.read_text(encoding="utf-8"))))
             except (OSError, ValueError) as exc:
-                c.metrics.append((rel, {"error": f"unreadable: {exc}"}))
+                c.skipped.append((rel, _why(exc)))
         elif name in CONFIG_NAMES or (suffix == ".toml" and p.parent == root):
             try:
                 c.configs.append((rel, p.read_text(encoding="utf-8", errors="replace")))
-            except OSError:
-                pass
+            except OSError as exc:
+                c.skipped.append((rel, _why(exc)))
         elif suffix in (".parquet", ".csv"):
             if sweep_results is not None and sweep_results in p.resolve().parents:
                 continue  # the sweep's own rows are shown from load_results

@@ -6,6 +6,7 @@ import html
 import json
 import math
 import platform
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 from urllib.parse import quote
@@ -161,7 +162,7 @@ def _video(rel: Path) -> str:
     )
 
 
-def _table_file(root: Path, rel: Path) -> str:
+def _table_file(root: Path, rel: Path, skipped: list[tuple[Path, str]]) -> str:
     import pandas as pd
 
     try:
@@ -170,7 +171,9 @@ def _table_file(root: Path, rel: Path) -> str:
         else:
             df = pd.read_csv(root / rel)
     except Exception as exc:  # noqa: BLE001 - an unreadable data file is reported, not fatal
-        return f"<p>{_e(rel.as_posix())}: unreadable ({_e(type(exc).__name__)}: {_e(exc)})</p>"
+        why = f"unreadable ({type(exc).__name__}: {exc})".splitlines()[0]
+        skipped.append((rel, why))
+        return f"<p>{_e(rel.as_posix())}: {_e(why)}</p>"
     return f"<h3>{_e(rel.as_posix())}</h3>{_df_table(df, max_rows=50)}"
 
 
@@ -215,30 +218,46 @@ def _sweep_sections(c: Contents, out_dir: Path) -> tuple[list[str], list[HeatMap
     return parts, maps
 
 
-def build_report(directory: str | Path, *, title: str | None = None) -> Path:
+def build_report(
+    directory: str | Path,
+    *,
+    title: str | None = None,
+    on_skip: Callable[[Path, str], None] | None = None,
+) -> Path:
     """Write ``report.html`` (and its heat-map PNGs) into an experiment or sweep directory.
 
     The page shows the figures (PNG, SVG, JPEG), the videos (MP4, WebM), the metrics tables
     (``metrics.json``, ``summary.json``, Parquet/CSV data), for a sweep the status counts, metric
     statistics, heat maps of the metrics over pairs of swept parameters and the result rows, the
     configuration files and the versions used. It references files by relative paths, so the
-    directory can be moved or served as it is.
+    directory can be moved or served as it is. Files that look like inputs but cannot be used (a
+    corrupt ``metrics.json``, an unreadable data file) are left out, listed on the page under
+    "Skipped files" and passed to ``on_skip``.
 
     Args:
         directory: The directory (e.g. ``results/<sweep>`` or an experiment's output).
         title: Page title; default: the directory's name.
+        on_skip: Called with ``(path relative to the directory, reason)`` for each skipped file.
 
     Returns:
         The path of the page written.
 
     Raises:
-        ConfigError: If ``directory`` is not a directory.
+        ConfigError: If ``directory`` is not a directory, or nothing usable is in it (the
+            message names the skipped files).
     """
     root = Path(directory)
     if not root.is_dir():
         raise ConfigError(str(root), None, "not a directory")
     c = collect(root)
     if not (c.sweep_manifest or c.figures or c.videos or c.metrics):
+        if c.skipped:
+            raise ConfigError(
+                str(root),
+                None,
+                "nothing usable to report; skipped "
+                + "; ".join(f"{r.as_posix()}: {why}" for r, why in c.skipped),
+            )
         raise ConfigError(
             str(root),
             None,
@@ -265,10 +284,13 @@ def build_report(directory: str | Path, *, title: str | None = None) -> Path:
     if c.videos:
         body.append("<h2>Video</h2>" + "".join(_video(v) for v in c.videos))
     if c.tables:
-        body.append("<h2>Data</h2>" + "".join(_table_file(root, t) for t in c.tables))
+        body.append("<h2>Data</h2>" + "".join(_table_file(root, t, c.skipped) for t in c.tables))
     if c.configs:
         body.append("<h2>Configuration</h2>")
         body += [f"<h3>{_e(r.as_posix())}</h3><pre>{_e(t)}</pre>" for r, t in c.configs]
+    if c.skipped:
+        body.append("<h2>Skipped files</h2>")
+        body.append(_kv_table([(r.as_posix(), why) for r, why in c.skipped]))
     body.append("<h2>Versions</h2>")
     rec = _recorded_versions(c)
     if rec is not None:
@@ -293,4 +315,7 @@ def build_report(directory: str | Path, *, title: str | None = None) -> Path:
 
     out = root / PAGE_NAME
     write_atomic(out, page.encode("utf-8"))
+    if on_skip is not None:
+        for rel, why in c.skipped:
+            on_skip(rel, why)
     return out
