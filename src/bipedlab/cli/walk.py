@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from bipedlab.cli._args import nonempty_path
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``walk`` sub-command."""
@@ -17,7 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="preview",
         help="CoM pattern generator (default preview)",
     )
-    p.add_argument("--out", default=None, help="folder for log.parquet, plots and video")
+    p.add_argument(
+        "--out", type=nonempty_path, default=None, help="folder for log.parquet, plots and video"
+    )
     p.add_argument("--video", action="store_true", help="render walk.mp4 into --out")
     p.add_argument("--no-noise", action="store_true", help="turn sensor noise off")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
