@@ -288,3 +288,26 @@ def test_subprocess_continue_to_inf_and_negative_state():
     )
     assert p.returncode == 0, p.stderr
     assert p.stderr == "" and json.loads(p.stdout)["strides_completed"] == 1
+
+
+def test_report_of_a_sweep_with_a_corrupt_part_file_shows_the_other_rows(capsys, tmp_path):
+    from bipedlab.sweep import parse_sweep_config, run_sweep
+
+    cfg = parse_sweep_config(
+        {
+            "name": "toy",
+            "task": "toy",
+            "fixed": {"noise": 0.1, "fail_above": 0.8},
+            "design": {"kind": "grid", "params": {"x": {"start": -1.0, "stop": 1.0, "num": 5}}},
+        }
+    )
+    out = tmp_path / "sweep"
+    run_sweep(cfg, out=out, workers=1, progress=False)
+    (out / "results" / "part-zzzz.parquet").write_bytes(b"not parquet")
+    code, _, err, _ = run(capsys, "report", str(out))
+    assert code == 0, err
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        "bipedlab report: skipped results/part-zzzz.parquet: unreadable (ArrowInvalid"
+    ), err
+    assert "Results (5 tasks)" in (out / "report.html").read_text()

@@ -177,11 +177,33 @@ def _table_file(root: Path, rel: Path, skipped: list[tuple[Path, str]]) -> str:
     return f"<h3>{_e(rel.as_posix())}</h3>{_df_table(df, max_rows=50)}"
 
 
+def _readable_rows(c: Contents) -> Any:
+    """The sweep's rows from the part files that can be read; the others go to ``c.skipped``."""
+    import pandas as pd
+
+    from bipedlab.sweep import part_files
+
+    frames = []
+    for p in part_files(c.root):
+        try:
+            frames.append(pd.read_parquet(p))
+        except Exception as exc:  # noqa: BLE001 - an unreadable part file is skipped, not fatal
+            why = f"unreadable ({type(exc).__name__}: {exc})".splitlines()[0]
+            c.skipped.append((p.relative_to(c.root), why))
+    if not frames:
+        return pd.DataFrame(columns=["task_id", "status"])
+    df = pd.concat(frames, ignore_index=True)
+    return df.sort_values("task_id", kind="stable").reset_index(drop=True)
+
+
 def _sweep_sections(c: Contents, out_dir: Path) -> tuple[list[str], list[HeatMap]]:
     from bipedlab.sweep import load_results
 
     m = c.sweep_manifest or {}
-    df = load_results(c.root)
+    try:
+        df = load_results(c.root)
+    except ConfigError:  # a part file cannot be read: show the rows of the others
+        df = _readable_rows(c)
     swept = [str(s) for s in m.get("swept", [])]
     parts = []
     info = [
