@@ -7,14 +7,10 @@ import math
 import numpy as np
 
 from bipedlab._errors import ParameterError
+from bipedlab._math import smoothstep5
 from bipedlab.patterns._plan import Foothold, FootPhase, FootstepPlan, SwingProfile
 
 SIDES = ("left", "right")
-
-
-def _smooth(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Quintic 0 -> 1 with zero end velocity and acceleration, and its derivative d/ds."""
-    return s**3 * (10 - 15 * s + 6 * s * s), 30 * s * s * (1 - s) ** 2
 
 
 def swing_height(
@@ -45,7 +41,7 @@ def swing_height(
     zd = np.empty_like(s)
     up = s < 0.5
     u = 2 * s[up]
-    zs, dzs = _smooth(u)
+    zs, dzs, _ = smoothstep5(u)
     z[up], zd[up] = h * zs, h * dzs / D
     u = 2 * s[~up] - 1
     zeta = u**3 * (a + b * u + c * u * u)
@@ -80,7 +76,7 @@ def foot_trajectories(
             if not np.any(m):
                 continue
             s = np.clip((t[m] - nxt.t_liftoff) / plan.t_single, 0.0, 1.0)
-            sig, dsig = _smooth(s)
+            sig, dsig, _ = smoothstep5(s)
             air = s < 1.0
             dyaw = _wrap(nxt.yaw - prev.yaw)
             p[m, 0] = prev.x + (nxt.x - prev.x) * sig
