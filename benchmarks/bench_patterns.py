@@ -13,6 +13,7 @@ import numpy as np
 from bipedlab.estimation import AttitudeKalman
 from bipedlab.kinematics import LegGeometry, feet_ik, leg_fk, leg_ik, leg_jacobian
 from bipedlab.patterns import FootstepPlan, SwingProfile, lipm_pattern, preview_pattern
+from bipedlab.patterns.running import RunningPatternParams, running_pattern
 
 
 def _time(fn, n: int) -> float:
@@ -57,6 +58,21 @@ def main() -> None:
         print(
             f"{gen.__name__:16s} {plan.duration:.1f} s pattern: generate {t1 - t0:.3f} s, "
             f"IK {t2 - t1:.3f} s -> {plan.duration / (t2 - t0):.0f}x real time"
+        )
+    hrp = LegGeometry.hrp2lr()
+    for name, prm in (
+        ("running (seed 001)", RunningPatternParams.from_seed001()),
+        ("stepping in place", RunningPatternParams.stepping_seed001()),
+    ):
+        t0 = time.perf_counter()
+        rp = running_pattern(prm)
+        t1 = time.perf_counter()
+        rp.solve_ik(hrp, body_offset=(0.02, 0.0, -0.017))
+        t2 = time.perf_counter()
+        dur = len(rp) * rp.dt
+        print(
+            f"{name:19s} {dur:.2f} s pattern: generate {t1 - t0:.3f} s, IK {t2 - t1:.3f} s "
+            f"-> {dur / (t2 - t0):.0f}x real time"
         )
 
 
