@@ -311,3 +311,20 @@ def test_report_of_a_sweep_with_a_corrupt_part_file_shows_the_other_rows(capsys,
         "bipedlab report: skipped results/part-zzzz.parquet: unreadable (ArrowInvalid"
     ), err
     assert "Results (5 tasks)" in (out / "report.html").read_text()
+
+
+def test_progress_on_a_terminal_is_a_bar_cleared_by_an_error(monkeypatch):
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    monkeypatch.setattr(_args, "PROGRESS_DELAY_S", 0.0)
+    stream = Terminal()
+    with pytest.raises(ValueError), _args.Progress("rows", stream=stream) as p:
+        p(1, 4)
+        raise ValueError("stop")
+    text = stream.getvalue()
+    assert "rows:" in text and "/4 [" in text  # a tqdm bar
+    # leave=False: the bar's line is blanked out, so an error line after it starts clean
+    segments = [seg for seg in text.split("\r") if seg]
+    assert segments[-1].strip() == "" and text.endswith("\r")

@@ -105,7 +105,7 @@ def floats(text: str | None, name: str, *, count: int | tuple[int, ...] | None =
     """
     if text is None:
         return None
-    parts = [v for v in text.replace(" ", "").split(",")]
+    parts = text.replace(" ", "").split(",")
     try:
         vals = [float(v) for v in parts]
     except ValueError:
