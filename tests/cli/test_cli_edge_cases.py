@@ -71,6 +71,7 @@ CONT = ["passive", "continue", "simplest", "--param", "slope"]
         (["passive", "basin", "compass", "--x-range", "1,0"], "--x-range"),
         (["passive", "basin", "compass", "--executor", "dask", "--scheduler", ""], "--scheduler"),
         (["passive", "animate", "compass", "--state", ""], "--state"),
+        (["passive", "animate", "compass", "--strides", "10000"], "--strides"),
         (["passive", "simulate", "compass", "--strides", "10000000"], "--strides"),
         (["passive", "simulate", "compass", "--strides", "0"], "--strides"),
         # a leading minus is a value, not an option: the slope check answers, not argparse

@@ -27,6 +27,10 @@ from bipedlab.cli._args import (
 MAX_STRIDES = 1_000_000
 #: Strides simulated per call of ``PassiveModel.simulate`` (progress is updated between them).
 STRIDE_CHUNK = 2_000
+#: Most strides ``passive animate`` accepts: an animation has at most 600 frames (24 s at 25 fps),
+#: so longer walks would only be subsampled, while their recorded trajectory grows by ~0.1 MB a
+#: stride.
+MAX_ANIMATE_STRIDES = 100
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -106,7 +110,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     q = ps.add_parser("animate", help="write an animation (GIF or MP4) of the gait")
     model_args(q)
     q.add_argument("--state", default=None, help="initial state (default: the gait)")
-    q.add_argument("--strides", type=int, default=6)
+    q.add_argument(
+        "--strides",
+        type=int,
+        default=6,
+        help=f"strides to show, 1 to {MAX_ANIMATE_STRIDES} (default 6)",
+    )
     q.add_argument("--format", choices=("gif", "mp4"), default="gif")
     q.set_defaults(func=_animate)
 
@@ -476,9 +485,10 @@ def _animate(args) -> int:
     from bipedlab.passive.trajectory import walk
 
     model = _model(args)
+    strides = int_in(args.strides, "--strides", 1, MAX_ANIMATE_STRIDES)
     state = _state(args.state, model)
     _out(args)
-    tr = walk(model, state, strides=args.strides)
+    tr = walk(model, state, strides=strides)
     out = args.out or Path(".")
     path = animate(model, tr, out / f"{model.name.replace(':', '_')}.{args.format}")
     info = {
