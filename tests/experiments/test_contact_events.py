@@ -88,12 +88,12 @@ def test_impact_peak_prominence_decides_what_a_maximum_is():
 
 
 def test_impact_peak_ignores_filtered_fsr_noise_on_a_rise():
-    """A 50 N rise over 25 ms into a plateau, with the filtered FSR sum's noise (std 0.27 N,
-    seed 0) is no spike: the prominence (1.56 N) is 5.8 std of that noise, so the plateau's
+    """A 50 N rise over 25 ms into a plateau, with the filtered FSR sum's noise (std 0.30 N,
+    seed 0) is no spike: the prominence (1.56 N) is 5.2 std of that noise, so the plateau's
     wiggles inside the 50 ms window do not end the search."""
     rng = np.random.default_rng(0)
     f = np.r_[np.zeros(3), np.linspace(5.0, 55.0, 6), np.full(25, 55.0)]
-    f = f + rng.normal(0.0, 0.27, f.size)
+    f = f + rng.normal(0.0, 0.30, f.size)
     p = impact_peak(f, 3, OPTS)
     assert p.spike is False
     assert p.value_N == pytest.approx(float(f[3:14].max()), abs=0.0)
