@@ -17,10 +17,11 @@ import time
 
 import mujoco
 
+from bipedlab.controllers import WalkingController, WalkingControllerParams
 from bipedlab.patterns import preview_pattern
+from bipedlab.robots import pattern_com_height
 from bipedlab.sim import SimOptions, Simulator, run_closed_loop
-from bipedlab.sim._walk import gait_for, pattern_com_height
-from bipedlab.sim.walking_controller import WalkingController, WalkingControllerParams
+from bipedlab.sim._walk import gait_for
 
 
 def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
@@ -36,8 +37,8 @@ def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
     best = {"bare": 0.0, "loop": 0.0, "loop_log": 0.0, "open_log": 0.0}
     for _ in range(repeat):
         # (a) bare MuJoCo: the same model, the same number of physics steps
-        sim.reset(ctl.q_initial, base_xy=ctl.initial_base_xy)
-        sim.data.ctrl[:12] = ctl.q_initial
+        sim.reset(ctl.initial_q(), base_xy=ctl.initial_base_xy)
+        sim.data.ctrl[:12] = ctl.initial_q()
         t = time.perf_counter()
         mujoco.mj_step(sim.model, sim.data, n * sim.substeps)
         best["bare"] = max(best["bare"], sim_time / (time.perf_counter() - t))
@@ -46,7 +47,7 @@ def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
             ("loop_log", ctl, True),
             ("open_log", ctl_open, True),
         ):
-            obs = sim.reset(c.q_initial, base_xy=c.initial_base_xy)
+            obs = sim.reset(c.initial_q(), base_xy=c.initial_base_xy)
             c.reset()
             res = run_closed_loop(sim, c, n, log=log, observation=obs)
             assert res.status.value == "completed", res.message

@@ -273,7 +273,7 @@ def test_no_mujoco_import():
     import sys
 
     code = (
-        "import sys, bipedlab.control.walking, bipedlab.sim.walking_controller;"
+        "import sys, bipedlab.control.walking, bipedlab.controllers;"
         "raise SystemExit('mujoco' in sys.modules)"
     )
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0

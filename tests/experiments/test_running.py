@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from bipedlab.experiments._running_controller import RunningRealism  # noqa: E402
+from bipedlab.experiments._running_realism import RunningRealism  # noqa: E402
 from bipedlab.experiments._running_trial import TASK_METRICS, run_trial, running_trial  # noqa: E402
 from bipedlab.experiments.running import GAINS, run, speed_config, speed_curve  # noqa: E402
 from bipedlab.patterns.running import RunningPatternParams  # noqa: E402
@@ -99,7 +99,7 @@ def test_design_relative_absorber_matches_the_seed_at_the_weight():
     (the pattern's peak, above the seed's 410 N) leaves it inactive, 150 N above it lifts the
     feet at v_a."""
     from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
-    from bipedlab.experiments._running_controller import DesignRelativeAbsorber
+    from bipedlab.controllers import DesignRelativeAbsorber
 
     prm = ImpactAbsorberParams.from_paper(dt=0.005)
     w = 31.0 * 9.81
@@ -120,11 +120,7 @@ def test_design_relative_absorber_matches_the_seed_at_the_weight():
 def test_touchdown_event_holds_the_flight_until_contact():
     """The pattern clock holds at a flight's last sample while the landing foot measures no
     contact (at most max_hold_s), and jumps to the touchdown sample on early contact."""
-    from bipedlab.experiments._running_controller import (
-        CONTACT_FRACTION,
-        RunningController,
-        build_pattern,
-    )
+    from bipedlab.controllers import CONTACT_FRACTION, RunningController, build_pattern
     from bipedlab.robots import get_robot
 
     robot = get_robot("hrp2lr")
@@ -213,11 +209,8 @@ def test_online_regeneration_closed_loop_smoke():
     paper) in the closed loop, 8 supports, noise seed 0: it re-plans at every touchdown after
     a flight (the pattern has 7), shifts the design by at most its 5 cm clip, and the robot
     does not fall (seen: no fall also over 24 supports for noise seeds 0-2)."""
-    from bipedlab.experiments._running_controller import (
-        build_pattern,
-        pattern_model,
-        sim_robot,
-    )
+    from bipedlab.controllers import build_pattern
+    from bipedlab.experiments._running_realism import pattern_model, sim_robot
     from bipedlab.experiments._running_trial import closed_loop_settings
 
     pp = RunningPatternParams.from_seed001(n_steps=8)

@@ -188,7 +188,7 @@ def test_parameter_checks():
 
 # ----------------------------------------------------------------- whole-body momentum
 def _hrp2lr_mass_model():
-    from bipedlab.experiments._running_controller import mass_model
+    from bipedlab.controllers import mass_model
     from bipedlab.robots import get_robot
 
     robot = get_robot("hrp2lr")
@@ -229,10 +229,10 @@ def test_whole_body_momentum_of_rigid_motions():
 
 
 def test_whole_body_com_equals_the_simulator_helper():
-    """The pattern's mass model gives the same CoM as bipedlab.sim._wholebody (itself tested
+    """The pattern's mass model gives the same CoM as bipedlab.robots.com_in_body (itself tested
     equal to MuJoCo's to 1e-9 m), to rounding."""
     from bipedlab.patterns.running import whole_body_momentum
-    from bipedlab.sim._wholebody import com_in_body
+    from bipedlab.robots import com_in_body
 
     robot, mm = _hrp2lr_mass_model()
     rng = np.random.default_rng(3)

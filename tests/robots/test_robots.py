@@ -11,8 +11,7 @@ import pytest
 
 from bipedlab._errors import ParameterError, UnknownNameError
 from bipedlab.kinematics import LEG_ORDER, leg_fk
-from bipedlab.robots import build_mjcf, get_robot, list_robots, register_robot
-from bipedlab.sim._wholebody import com_in_body
+from bipedlab.robots import build_mjcf, com_in_body, get_robot, list_robots, register_robot
 
 
 def _model(name: str) -> tuple[mujoco.MjModel, mujoco.MjData]:
@@ -144,7 +143,7 @@ def test_numpy_com_equals_mujoco_com(name):
 
 def test_descriptions_and_controller_do_not_import_mujoco():
     code = (
-        "import sys, bipedlab.robots, bipedlab.sim.walking_controller, bipedlab.robots as r;"
+        "import sys, bipedlab.robots, bipedlab.controllers, bipedlab.robots as r;"
         "r.build_mjcf(r.get_robot('hrp2lr'));"
         "print('mujoco' in sys.modules)"
     )

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from bipedlab.controllers import WalkingControllerParams, robot_stiffness
 from bipedlab.robots import get_robot
 from bipedlab.sim import SimOptions, Simulator, walk
-from bipedlab.sim.walking_controller import WalkingControllerParams, robot_stiffness
 
 
 @pytest.mark.parametrize("name", ["hansaram7", "hrp2lr"])

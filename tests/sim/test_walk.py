@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from bipedlab.cli import main
+from bipedlab.controllers import JointCommand, WalkingController
 from bipedlab.estimation import AttitudeKalman, AttitudeKalmanParams
 from bipedlab.robots import get_robot
 from bipedlab.sim import SimOptions, Simulator, run_closed_loop, walk
 from bipedlab.sim._walk import gait_for, pattern_com_height
-from bipedlab.sim.walking_controller import WalkingController
 
 
 @pytest.mark.parametrize("name", ["hansaram7", "hrp2lr"])
@@ -49,7 +49,7 @@ def test_kalman_attitude_tracks_truth_while_walking():
 
     pat = preview_pattern(plan, pattern_com_height(sim.robot), sim.control_period, swing=swing)
     ctl = WalkingController(sim.robot, pat)
-    obs = sim.reset(ctl.q_initial, settle_s=0.3, base_xy=ctl.initial_base_xy)
+    obs = sim.reset(ctl.initial_q(), settle_s=0.3, base_xy=ctl.initial_base_xy)
     ctl.reset()
     # The gyros (0.005 rad/s noise, no bias in the simulator) are trusted over the
     # accelerometer, whose gravity reading the walking sway tilts by ~1 degree: the tilt
@@ -84,8 +84,11 @@ class lambda_controller:  # noqa: N801 - tiny test helper
     def reset(self):
         pass
 
+    def initial_q(self):
+        return self.q.copy()
+
     def step(self, obs):
-        return self.q
+        return JointCommand(q=self.q)
 
 
 def test_cli_robots_json(capsys):

@@ -2,7 +2,8 @@
 
 Every controller is a plain object with ``reset()`` and a per-tick ``step(...)``. Seed 000
 (landing): :class:`PassivityObserverController`, :class:`DampingLandingController`,
-:class:`NoLandingControl`, :class:`ContactPhaseDetector`. Seed 001 (running):
+:class:`NoLandingControl` (one per-foot interface, :class:`LandingController`),
+:class:`ContactPhaseDetector`. Seed 001 (running):
 :class:`BodyPostureController`, :class:`LIPStabilizer`, :class:`TwoDofTorqueController`,
 :class:`FootTorqueControl`, :class:`ImpactAbsorber`, :class:`VerticalForceDifferenceControl`,
 :func:`distribute_torque`, :func:`check_contact_limits`, composed in :class:`RunningStabilizer`.
@@ -32,6 +33,7 @@ from bipedlab.control.filters import (
 from bipedlab.control.foot_torque import FootTorqueControl
 from bipedlab.control.force_difference import VerticalForceDifferenceControl
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
+from bipedlab.control.landing import LandingController, LandingOutput
 from bipedlab.control.limits import ContactLimitReport, SoleGeometry, check_contact_limits
 from bipedlab.control.lip import LIPParams, LIPStabilizer
 from bipedlab.control.passivity import (
@@ -73,6 +75,8 @@ __all__ = [
     "ImpactAbsorberParams",
     "LIPParams",
     "LIPStabilizer",
+    "LandingController",
+    "LandingOutput",
     "LandingMode",
     "NoLandingControl",
     "PassivityObserverController",

@@ -16,13 +16,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab.control.filters import FirstOrderLowPass
 
 __all__ = ["ContactPhase", "ContactPhaseDetector", "ContactPhaseParams"]
-
-G = 9.81
 
 
 class ContactPhase(enum.Enum):

@@ -20,7 +20,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab._params import check_range
+from bipedlab.control.contact import ContactPhase
+from bipedlab.control.landing import LandingOutput
 from bipedlab.control.switching import SmoothSwitch
 
 __all__ = [
@@ -29,8 +32,6 @@ __all__ = [
     "NoLandingControl",
     "damping_step",
 ]
-
-G = 9.81
 
 
 def damping_step(dz: float, sigma: float, v: float, omega: float, dt: float) -> float:
@@ -136,6 +137,13 @@ class DampingLandingController:
         self.dz = dz
         return z2 + dz
 
+    def land(self, force_N: float, z_plan_next_m: float, *, phase: ContactPhase) -> LandingOutput:
+        """:class:`~bipedlab.control.LandingController` tick: :meth:`step` with the switch
+        enabled in the contact phase only (seed 000 Fig. 7); energy and dz_pc are NaN."""
+        return LandingOutput(
+            self.step(force_N, z_plan_next_m, in_contact=phase is ContactPhase.CONTACT)
+        )
+
 
 class NoLandingControl:
     """Baseline: follows the planned foot height unchanged (same interface)."""
@@ -153,3 +161,8 @@ class NoLandingControl:
         """Returns ``z_plan_next_m`` unchanged [m]."""
         check_range("force_N", force_N, unit="N")
         return check_range("z_plan_next_m", z_plan_next_m, unit="m")
+
+    def land(self, force_N: float, z_plan_next_m: float, *, phase: ContactPhase) -> LandingOutput:
+        """:class:`~bipedlab.control.LandingController` tick: the plan unchanged; energy and
+        dz_pc are NaN."""
+        return LandingOutput(self.step(force_N, z_plan_next_m))

@@ -21,7 +21,6 @@ from bipedlab.control.switching import SmoothSwitch
 
 __all__ = ["ImpactAbsorber", "ImpactAbsorberParams"]
 
-G = 9.81
 HRP2LR_MASS_KG = 31.0  # seed 001 Table I
 
 

@@ -32,7 +32,10 @@ import enum
 import math
 from dataclasses import dataclass
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab._params import check_int, check_range
+from bipedlab.control.contact import ContactPhase
+from bipedlab.control.landing import LandingOutput
 
 __all__ = [
     "LandingMode",
@@ -42,8 +45,6 @@ __all__ = [
     "recovery_gains",
     "stable_boundary",
 ]
-
-G = 9.81  # gravitational acceleration used by the constructors [m/s^2]
 
 
 class LandingMode(enum.Enum):
@@ -349,6 +350,14 @@ class PassivityObserverController:
         self._z1_prev, self._z1 = z1, z1n
         self.last = PoPcStep(z1n, dz_pc, raw, self._w, wo, self.mode)
         return z1n
+
+    def land(self, force_N: float, z_plan_next_m: float, *, phase: ContactPhase) -> LandingOutput:
+        """:class:`~bipedlab.control.LandingController` tick: :meth:`step` with the foot in
+        contact in the contact and support phases; gives W(k) and the PC offset."""
+        z1n = self.step(force_N, z_plan_next_m, in_contact=phase is not ContactPhase.SWING)
+        last = self.last
+        assert last is not None  # set by step()
+        return LandingOutput(z1n, self._w, last.dz_pc)
 
     def _recover(self, total_force_N: float) -> float:
         """Offset e(k+1) by eq. (11) (or (10) with its force term), reference offset 0."""

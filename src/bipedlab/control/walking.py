@@ -53,6 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY as _G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 
@@ -64,8 +65,6 @@ __all__ = [
     "ZmpDcmFeedback",
     "rocking_mode_zmp_gain",
 ]
-
-_G = 9.81
 
 
 def rocking_mode_zmp_gain(omega: float, omega_rock: float, zeta: float, k_dcm: float) -> float:

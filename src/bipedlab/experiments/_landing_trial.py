@@ -9,7 +9,9 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab.control import DampingLandingParams
+from bipedlab.controllers import LandingWalker, WalkingController, WalkingControllerParams
 from bipedlab.experiments._landing_metrics import (
     MetricOptions,
     double_contacts,
@@ -17,13 +19,11 @@ from bipedlab.experiments._landing_metrics import (
     zmp_deviation,
 )
 from bipedlab.experiments._landing_scenario import LandingScenario
-from bipedlab.experiments._landing_walker import LandingWalker
 from bipedlab.patterns import SwingProfile, preview_pattern
-from bipedlab.robots import get_robot
+from bipedlab.robots import get_robot, pattern_com_height
 
 __all__ = ["TrialResult", "run_trial", "trial_metrics"]
 
-G = 9.81
 SIDES = ("left", "right")
 
 
@@ -139,14 +139,7 @@ def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> T
         sc: The scenario.
         video_path: Write an MP4 here if an OpenGL backend works (skipped silently otherwise).
     """
-    from bipedlab.sim import (
-        SimOptions,
-        Simulator,
-        WalkingController,
-        WalkingControllerParams,
-        pattern_com_height,
-        run_closed_loop,
-    )
+    from bipedlab.sim import SimOptions, Simulator, run_closed_loop
 
     base = get_robot("hansaram7")
     desc = dataclasses.replace(base, noise=dataclasses.replace(base.noise, fsr=sc.fsr_noise_N))

@@ -13,19 +13,18 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import ParameterError
 from bipedlab.control.distribution import RunPhase
 from bipedlab.control.running import FootLandingController
-from bipedlab.experiments._running_controller import (
+from bipedlab.controllers import (
     MOMENTUM_ITERATIONS,
     RunningController,
-    RunningRealism,
     build_pattern,
     leg_stiffness,
     make_stabilizer,
-    pattern_model,
-    sim_robot,
 )
+from bipedlab.experiments._running_realism import RunningRealism, pattern_model, sim_robot
 from bipedlab.patterns.running import PHASE_CODES, RunningPattern, RunningPatternParams
 from bipedlab.robots import RobotDescription
 
@@ -41,7 +40,6 @@ __all__ = [
     "running_trial",
 ]
 
-G = 9.81
 _FLIGHT = PHASE_CODES.index(RunPhase.FLIGHT)
 #: a foot counts as airborne below this true contact force [N]
 _AIR_N = 1.0
@@ -281,7 +279,7 @@ def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
         any field of :class:`~bipedlab.patterns.running.RunningPatternParams` but ``mass``
             (the pattern model's), e.g. ``n_steps`` (supports, default 24), ``t_support``,
             ``t_flight`` [s]; defaults seed 001's (``from_seed001``).
-        any field of :class:`~bipedlab.experiments._running_controller.RunningRealism` but
+        any field of :class:`~bipedlab.experiments._running_realism.RunningRealism` but
             ``seed`` (``noise_seed`` above), e.g. ``friction``, ``servo_delay_s``; defaults as
             the experiment's.
 

@@ -1,7 +1,7 @@
 """``bipedlab reproduce running``: seed 001 (Kajita et al., running controller of HRP-2LR).
 
 Runs, on the simulated HRP-2LR with the realism options of
-:class:`~bipedlab.experiments._running_controller.RunningRealism`:
+:class:`~bipedlab.experiments._running_realism.RunningRealism`:
 
 * open loop: the running pattern alone;
 * closed loop: the pattern through the full seed 001 stabiliser;
@@ -28,13 +28,8 @@ from typing import Any
 
 import numpy as np
 
-from bipedlab.experiments._running_controller import (
-    RunningRealism,
-    build_pattern,
-    leg_stiffness,
-    pattern_model,
-    sim_robot,
-)
+from bipedlab.controllers import build_pattern, leg_stiffness
+from bipedlab.experiments._running_realism import RunningRealism, pattern_model, sim_robot
 from bipedlab.experiments._running_trial import (
     GAINS,
     IMPACT,

@@ -22,8 +22,11 @@ from bipedlab.robots._description import (
 )
 from bipedlab.robots._mjcf import CONTACT_SOLREF, build_mjcf
 from bipedlab.robots._registry import get_robot, list_robots, register_robot
+from bipedlab.robots._wholebody import com_in_body, pattern_com_height
 
 __all__ = [
+    "com_in_body",
+    "pattern_com_height",
     "CONTACT_SOLREF",
     "Bushing",
     "FootSensorKind",

@@ -1,8 +1,9 @@
 """bipedlab.sim: the MuJoCo adapter, the closed-loop runner, logs, plots and video.
 
-The names that need MuJoCo (``Simulator``, ``run_closed_loop``, ...) load it on first use, so
-``from bipedlab.sim.walking_controller import WalkingController`` (pure numpy) and the plain
-data types never import MuJoCo.
+The names that need MuJoCo (``Simulator``, ``run_closed_loop``, ...) load it on first use. The
+controllers and their data types live in :mod:`bipedlab.controllers` (pure numpy); the names
+``Observation``, ``JointCommand``, ``WalkingController``, ``WalkingControllerParams``,
+``com_in_body`` and ``pattern_com_height`` are re-exported here for compatibility.
 """
 
 from __future__ import annotations
@@ -24,10 +25,10 @@ _LAZY = {
     "WalkResult": "bipedlab.sim._walk",
     "walk": "bipedlab.sim._walk",
     "zmp_statistics": "bipedlab.sim._walk",
-    "pattern_com_height": "bipedlab.sim._wholebody",
-    "com_in_body": "bipedlab.sim._wholebody",
-    "WalkingController": "bipedlab.sim.walking_controller",
-    "WalkingControllerParams": "bipedlab.sim.walking_controller",
+    "pattern_com_height": "bipedlab.robots",
+    "com_in_body": "bipedlab.robots",
+    "WalkingController": "bipedlab.controllers.walking",
+    "WalkingControllerParams": "bipedlab.controllers.walking",
 }
 
 __all__ = ["JointCommand", "Observation", "RunStatus", "TrueState", *_LAZY]

@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int
+from bipedlab.controllers import Controller, JointCommand
 from bipedlab.sim._log import RunLog
 from bipedlab.sim._simulator import Simulator
 from bipedlab.sim._types import Observation, RunStatus
+
+if TYPE_CHECKING:
+    from bipedlab.sim._video import VideoRecorder
 
 __all__ = ["RunResult", "run_closed_loop"]
 
@@ -40,27 +44,22 @@ class RunResult:
     log: RunLog | None
 
 
-def _command_q(cmd: Any) -> tuple[np.ndarray, dict]:
-    if hasattr(cmd, "q"):
-        return np.asarray(cmd.q, dtype=float), dict(getattr(cmd, "ref", {}) or {})
-    return np.asarray(cmd, dtype=float), {}
-
-
 def run_closed_loop(
     sim: Simulator,
-    controller: Any,
+    controller: Controller,
     ticks: int,
     *,
     log: bool = True,
     stop_on_fall: bool = True,
-    video: Any = None,
+    video: VideoRecorder | None = None,
     observation: Observation | None = None,
 ) -> RunResult:
     """Run ``controller`` on ``sim`` for ``ticks`` control periods.
 
-    The controller is any object with ``reset()`` and ``step(obs)`` returning 12 joint
-    references (an array, or an object with ``.q`` and an optional ``.ref`` dict of values to
-    log). It is not reset here (call ``controller.reset()`` and ``sim.reset(...)`` first).
+    The controller is any :class:`~bipedlab.controllers.Controller`: ``step(obs)`` returns a
+    :class:`~bipedlab.controllers.JointCommand` (12 joint references and a dict of values to
+    log). It is not reset here (call ``controller.reset()`` and
+    ``sim.reset(controller.initial_q(), ...)`` first).
 
     Args:
         sim: The simulator, already reset.
@@ -82,7 +81,11 @@ def run_closed_loop(
     start = time.perf_counter()
     k = 0
     for k in range(1, ticks + 1):
-        q_cmd, ref = _command_q(controller.step(obs))
+        cmd = controller.step(obs)
+        if not isinstance(cmd, JointCommand):
+            raise ParameterError("controller.step(...)", "a JointCommand", type(cmd).__name__)
+        q_cmd = np.asarray(cmd.q, dtype=float)
+        ref = cmd.ref
         if q_cmd.shape != (12,) or not np.all(np.isfinite(q_cmd)):
             raise ParameterError("controller.step(...)", "12 finite joint references [rad]", q_cmd)
         if runlog is not None:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY as _G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int, check_range
 from bipedlab.control.filters import FirstOrderLowPass as _LowPass
@@ -34,8 +35,6 @@ from bipedlab.sim._mj import mujoco
 from bipedlab.sim._types import Observation, TrueState
 
 __all__ = ["SimOptions", "Simulator"]
-
-_G = 9.81
 
 
 @dataclass(frozen=True)
@@ -450,10 +449,6 @@ class Simulator:
             cop=cop,
             zmp_model=self._zmp_model.copy(),
         )
-
-    def standing_com_height(self) -> float:
-        """CoM height of the robot in its standing posture [m] (computed, model at reset)."""
-        return float(self.data.subtree_com[self._base][2])
 
     def fell(
         self,

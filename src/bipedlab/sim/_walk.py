@@ -27,14 +27,13 @@ import numpy as np
 
 from bipedlab._errors import ParameterError, UnknownNameError
 from bipedlab._params import check_int
+from bipedlab.controllers import WalkingController, WalkingControllerParams
 from bipedlab.estimation import polygon_margin, support_polygon
 from bipedlab.patterns import GENERATORS, FootstepPlan, SwingProfile
-from bipedlab.robots import RobotDescription, get_robot
+from bipedlab.robots import RobotDescription, get_robot, pattern_com_height
 from bipedlab.sim._loop import RunResult, run_closed_loop
 from bipedlab.sim._simulator import SimOptions, Simulator
 from bipedlab.sim._types import RunStatus
-from bipedlab.sim._wholebody import pattern_com_height
-from bipedlab.sim.walking_controller import WalkingController, WalkingControllerParams
 
 __all__ = ["WalkResult", "gait_for", "hrp2lr_gait", "walk", "zmp_statistics"]
 
@@ -242,7 +241,7 @@ def walk(
     swing = swing or dswing
     pat = GENERATORS[pattern](plan, pattern_com_height(desc), sim.control_period, swing=swing)
     ctl = WalkingController(desc, pat, params, control_period=sim.control_period)
-    obs = sim.reset(ctl.q_initial, settle_s=settle_s, base_xy=ctl.initial_base_xy)
+    obs = sim.reset(ctl.initial_q(), settle_s=settle_s, base_xy=ctl.initial_base_xy)
     ctl.reset()
     recorder = None
     video_message = None

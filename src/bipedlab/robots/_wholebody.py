@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from bipedlab.kinematics import LEG_ORDER, side_sign
-from bipedlab.robots import RobotDescription
+from bipedlab.robots._description import RobotDescription
 
-__all__ = ["com_in_body"]
+__all__ = ["com_in_body", "pattern_com_height"]
 
 
 def _rx(a: np.ndarray) -> np.ndarray:
@@ -83,7 +83,7 @@ def com_in_body(robot: RobotDescription, q: np.ndarray) -> np.ndarray:
     return com[0] if single else com
 
 
-def pattern_com_height(robot) -> float:
+def pattern_com_height(robot: RobotDescription) -> float:
     """CoM height of the robot's standing posture [m] (the walking pattern's ``z_c``)."""
     q = robot.standing_joint_angles()
     return float(robot.standing_height() + com_in_body(robot, q)[2])

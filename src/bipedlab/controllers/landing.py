@@ -1,27 +1,26 @@
-"""The closed loop of the landing experiment: seed 000 Fig. 7 on top of bipedlab's walker.
+"""Seed 000 Fig. 7's landing loop on top of bipedlab's walker (pure numpy, no MuJoCo).
 
 Per control tick (:class:`LandingWalker.step`):
 
-1. :class:`bipedlab.sim.WalkingController` plays the walking pattern (its joint references are
+1. :class:`bipedlab.controllers.WalkingController` plays the walking pattern (its joint references are
    kept for any leg nothing modifies);
 2. each foot's :class:`bipedlab.control.ContactPhaseDetector` reads that foot's FSRs (the
    simulator already low-passes them with the robot's 10 ms filter, seed 000 Fig. 7's LPF, so
    the detector adds no second filter) and gives the landing force ``f`` and the phase;
-3. each foot's landing controller (none, damping eq. (12), PO/PC) turns the planned foot height
+3. each foot's landing controller (none, damping eq. (12), PO/PC; all through the one
+   :class:`bipedlab.control.LandingController` interface) turns the planned foot height
    ``z2(k+1)`` (the pattern's height for the command being produced) into ``z1(k+1)``;
 4. the hidden disturbance offset of the scenario is added and the leg's inverse kinematics is
    solved again (with the walker's own body pose and foot orientation) whenever the target
    differs from the pattern.
 
 The walker's public arrays (``body_p``, ``body_R``, ``foot_p``, ``foot_R``, ``shift``,
-``foot_rot``, ``k``) are read, never written: bipedlab.sim is not modified (an adapter, not a
-subclass).
+``foot_rot``, ``k``) are read, never written (an adapter, not a subclass).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -32,12 +31,14 @@ from bipedlab.control import (
     ContactPhaseParams,
     DampingLandingController,
     DampingLandingParams,
+    LandingController,
     NoLandingControl,
     PassivityObserverController,
     PoPcParams,
 )
+from bipedlab.controllers._types import JointCommand, Observation
+from bipedlab.controllers.walking import WalkingController
 from bipedlab.kinematics import LEG_ORDER, leg_ik, rot_x, rot_y
-from bipedlab.sim import JointCommand, Observation
 
 __all__ = ["LandingWalker", "make_landing_controller"]
 
@@ -51,7 +52,7 @@ def make_landing_controller(
     *,
     damping: DampingLandingParams | None = None,
     popc: PoPcParams | None = None,
-) -> Any:
+) -> LandingController:
     """One foot's landing controller.
 
     Args:
@@ -75,14 +76,14 @@ def make_landing_controller(
 @dataclass
 class _Foot:
     detector: ContactPhaseDetector
-    controller: Any
+    controller: LandingController
 
 
 class LandingWalker:
     """Walking controller + per-foot contact detection + landing control + disturbance.
 
     Args:
-        walker: A :class:`bipedlab.sim.WalkingController` (its pattern sets the time base).
+        walker: A :class:`WalkingController` (its pattern sets the time base).
         kind: Landing controller, ``"none"``, ``"damping"`` or ``"popc"``.
         offsets: Hidden foot-height offsets (N, 2) [m] per pattern sample (left, right), added
             after the landing controller (the disturbance), or ``None``.
@@ -93,7 +94,7 @@ class LandingWalker:
 
     def __init__(
         self,
-        walker: Any,
+        walker: WalkingController,
         kind: str,
         *,
         offsets: np.ndarray | None = None,
@@ -139,7 +140,7 @@ class LandingWalker:
 
     def initial_q(self) -> np.ndarray:
         """Joint references of the first sample with the disturbance offsets applied."""
-        q = self.walker.q_initial
+        q = self.walker.initial_q()
         for j in range(2):
             if self.offsets[0, j] != 0.0:
                 z = self.walker.foot_p[0, j, 2] + self.offsets[0, j]
@@ -156,21 +157,16 @@ class LandingWalker:
         force = np.empty(2)
         phase = np.empty(2)
         z1 = np.empty(2)
-        energy = np.full(2, np.nan)
-        dz_pc = np.full(2, np.nan)
+        energy = np.empty(2)
+        dz_pc = np.empty(2)
         for j, ft in enumerate(self.feet):
             ph = ft.detector.step(np.maximum(fsr[j], 0.0))
             f = ft.detector.force
             z2 = float(w.foot_p[i, j, 2])
-            ctl = ft.controller
-            if self.kind == "popc":
-                z1[j] = ctl.step(f, z2, in_contact=ft.detector.in_contact)
-                energy[j] = ctl.energy
-                dz_pc[j] = ctl.last.dz_pc
-            elif self.kind == "damping":
-                z1[j] = ctl.step(f, z2, in_contact=ph is ContactPhase.CONTACT)
-            else:
-                z1[j] = ctl.step(f, z2)
+            out = ft.controller.land(f, z2, phase=ph)
+            z1[j] = out.z1_next
+            energy[j] = out.energy
+            dz_pc[j] = out.dz_pc
             force[j] = f
             phase[j] = _PHASE_CODE[ph]
             target = z1[j] + self.offsets[i, j]

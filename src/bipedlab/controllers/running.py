@@ -1,60 +1,29 @@
-"""The running experiment's glue: realism options, the pattern's (perturbed) model, and the
-per-tick controller that plays a :class:`~bipedlab.patterns.running.RunningPattern` open loop or
-through :class:`bipedlab.control.running.RunningStabilizer` (seed 001 Fig. 4).
+"""The running controller: a :class:`~bipedlab.patterns.running.RunningPattern` played open loop
+or through :class:`bipedlab.control.running.RunningStabilizer` (seed 001 Fig. 4), per tick.
 
-Pure numpy (no MuJoCo import): the controller sees only an :class:`~bipedlab.sim.Observation`.
+Pure numpy (no MuJoCo import): the controller sees only an
+:class:`~bipedlab.controllers.Observation`. Its design (pattern, gains, landing slot) is in
+:mod:`bipedlab.controllers._running_design`.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
-from dataclasses import dataclass
-from typing import Any
-
 import numpy as np
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import StateError
-from bipedlab._params import check_int, check_range
+from bipedlab._params import check_range
 from bipedlab.control.distribution import RunPhase
-from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
-from bipedlab.control.limits import SoleGeometry as LimitSole
-from bipedlab.control.lip import LIPParams
-from bipedlab.control.posture import BodyPostureParams
-from bipedlab.control.running import (
-    FootLandingController,
-    RunningInputs,
-    RunningStabilizer,
-    RunningStabilizerParams,
-)
-from bipedlab.control.twodof import TwoDofParams
+from bipedlab.control.running import RunningInputs, RunningStabilizer
+from bipedlab.controllers._running_design import CONTACT_FRACTION, DesignRelativeAbsorber
+from bipedlab.controllers._types import JointCommand, Observation
 from bipedlab.estimation import AttitudeKalman, AttitudeKalmanParams
 from bipedlab.kinematics import LEG_ORDER, feet_fk, leg_ik, rpy_to_matrix
-from bipedlab.patterns.running import (
-    FEET,
-    PHASE_CODES,
-    MassModel,
-    RunningPattern,
-    RunningPatternParams,
-    regenerate_com,
-    running_pattern,
-)
-from bipedlab.robots import Link, RobotDescription, get_robot
-from bipedlab.sim import JointCommand, Observation, com_in_body
+from bipedlab.patterns.running import FEET, PHASE_CODES, RunningPattern, regenerate_com
+from bipedlab.robots import RobotDescription, com_in_body
 
-__all__ = [
-    "DesignRelativeAbsorber",
-    "RunningController",
-    "RunningRealism",
-    "build_pattern",
-    "mass_model",
-    "pattern_model",
-    "leg_stiffness",
-    "sim_robot",
-    "stabilizer_params",
-]
+__all__ = ["KALMAN", "RunningController"]
 
-G = 9.81
 #: Attitude filter of the running controller. The robot starts at rest and the simulated gyros
 #: have no bias (``SensorNoise``: white noise only), so the priors are tight: with the
 #: estimator's defaults (0.1 rad, 0.02 rad/s) the first second's estimate of a standing robot
@@ -72,243 +41,9 @@ G = 9.81
 KALMAN = AttitudeKalmanParams(
     initial_angle_std=0.01, initial_bias_std=0.002, accel_angle_noise=0.5, estimate_bias=False
 )
-#: contact threshold of the open-loop touchdown event, fraction of the weight (as the stabiliser's)
-CONTACT_FRACTION = 0.06
 _FLIGHT_CODE = PHASE_CODES.index(RunPhase.FLIGHT)
 #: index of FEET (right, left) in LEG_ORDER (left, right)
 _LO = [LEG_ORDER.index(s) for s in FEET]
-
-
-@dataclass(frozen=True)
-class RunningRealism:
-    """The differences between the simulated robot and the pattern's world (``docs/running.md``).
-
-    Attributes:
-        servo_delay_s: delay between a reference and the servo acting on it [s], in [0, 0.1].
-            Default 0.01: the PD servos (kp 8000 N m/rad against a leg's inertia) add their own
-            ~10-20 ms tracking lag, so the total lag is in seed 001's measured 20-30 ms.
-        bushing_scale: multiplier of the rubber bushing's stiffness (sole compliance) [-], in
-            [0.05, 20]; 1 = the robot's 2e5 N/m, 2e4 N m/rad.
-        mass_error: relative error of the total mass in the pattern's model [-], in [-0.5, 0.5]
-            (+0.05: the pattern believes the robot 5 % heavier).
-        com_error_m: forward error of the body's CoM in the pattern's model [m], in
-            [-0.1, 0.1] (the pattern believes the torso CoM this far ahead of the truth).
-        noise: sensor noise of the robot's documented levels (seeded).
-        friction: sole-floor Coulomb friction coefficient [-], in (0, 5].
-        seed: seed of the sensor noise [-], >= 0.
-    """
-
-    servo_delay_s: float = 0.01
-    bushing_scale: float = 1.0
-    mass_error: float = 0.05
-    com_error_m: float = 0.01
-    noise: bool = True
-    friction: float = 0.8
-    seed: int = 0
-
-    def __post_init__(self) -> None:
-        check_range("servo_delay_s", self.servo_delay_s, 0.0, 0.1, unit="s")
-        check_range("bushing_scale", self.bushing_scale, 0.05, 20.0)
-        check_range("mass_error", self.mass_error, -0.5, 0.5)
-        check_range("com_error_m", self.com_error_m, -0.1, 0.1, unit="m")
-        check_range("friction", self.friction, 0.0, 5.0, lo_open=True)
-        check_int("seed", self.seed, 0)
-
-    @classmethod
-    def ideal(cls) -> RunningRealism:
-        """No lag, no noise, exact model, the robot's bushing, friction 1.0."""
-        return cls(servo_delay_s=0.0, mass_error=0.0, com_error_m=0.0, noise=False, friction=1.0)
-
-
-def sim_robot(realism: RunningRealism, base: str | RobotDescription = "hrp2lr") -> RobotDescription:
-    """The simulated robot: ``base`` with the realism's friction and bushing stiffness."""
-    d = get_robot(base)
-    b = d.bushing
-    if b is not None and realism.bushing_scale != 1.0:
-        s = realism.bushing_scale
-        b = dataclasses.replace(b, k_z=b.k_z * s, k_rot=b.k_rot * s)
-    return dataclasses.replace(d, friction=realism.friction, bushing=b)
-
-
-def pattern_model(robot: RobotDescription, realism: RunningRealism) -> RobotDescription:
-    """The robot as the pattern believes it: body-link masses scaled so that the total mass is
-    off by ``mass_error``, and the body links' CoM shifted forward by ``com_error_m``."""
-    m_true = robot.mass
-    extra = realism.mass_error * m_true
-    m_body = sum(lk.mass for lk in robot.body_links)
-    scale = (m_body + extra) / m_body
-    links = tuple(
-        Link(
-            lk.name,
-            lk.mass * scale,
-            lk.size,
-            (lk.pos[0] + realism.com_error_m, lk.pos[1], lk.pos[2]),
-            lk.rgba,
-        )
-        for lk in robot.body_links
-    )
-    return dataclasses.replace(robot, body_links=links)
-
-
-def mass_model(robot: RobotDescription) -> MassModel:
-    """The :class:`~bipedlab.patterns.running.MassModel` of ``robot``: its uniform boxes (as
-    the MJCF builder writes them; the sole plate below the bushing rides with the ankle-roll
-    frame, the bushing's deflection is neglected)."""
-    body = tuple(
-        (lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
-        for lk in robot.body_links
-    )
-    leg = [
-        (f, lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
-        for f, lk in enumerate(robot.leg_links)
-    ]
-    if robot.bushing is not None:
-        s = robot.sole
-        plate = Link(
-            "sole_plate", robot.sole_link, (s.length, s.width, s.thickness), (0.0, 0.0, 0.0)
-        )
-        leg.append(
-            (
-                5,
-                robot.sole_link,
-                (s.x_offset, s.y_offset, -robot.leg.ankle_to_sole + s.thickness / 2),
-                tuple(map(float, plate.inertia)),
-            )
-        )
-    return MassModel(body=body, leg=tuple(leg))
-
-
-#: angular-momentum corrections of the pattern (``RunningPattern.solve_ik``) by default; 0 = the
-#: static whole-body CoM match only. docs/running.md: with the attitude-filter fix both run, the
-#: static pattern fell in 0 of 10 noise seeds (closed loop, 24 supports), the momentum-
-#: compensated one (4 iterations) in 2 of 10, so the default stays 0 and ``reproduce running``
-#: reports the compensated pattern as a variant.
-MOMENTUM_ITERATIONS = 0
-
-
-def build_pattern(
-    params: RunningPatternParams,
-    model: RobotDescription,
-    *,
-    momentum_iterations: int = MOMENTUM_ITERATIONS,
-) -> RunningPattern:
-    """Pattern + IK with the (perturbed) model's mass, whole-body CoM and (with
-    ``momentum_iterations`` > 0) centroidal angular momentum kept near zero by body roll and
-    pitch (docs/running.md)."""
-    prm = dataclasses.replace(params, mass=model.mass)
-    pat = running_pattern(prm)
-    c0 = com_in_body(model, model.standing_joint_angles())
-    if momentum_iterations > 0:
-        pat.solve_ik(
-            model.leg,
-            body_offset=tuple(c0),
-            iterations=5,
-            mass_model=mass_model(model),
-            momentum_iterations=momentum_iterations,
-        )
-    else:
-        pat.solve_ik(
-            model.leg,
-            com_in_body=lambda q: com_in_body(model, q),
-            body_offset=tuple(c0),
-            iterations=5,
-        )
-    return pat
-
-
-def stabilizer_params(
-    robot: RobotDescription,
-    pattern: RunningPattern,
-    *,
-    lip_hz: float = 1.5,
-    posture_hz: float = 2.0,
-    lip_rate_filter_s: float = 0.01,
-    **flags: bool,
-) -> RunningStabilizerParams:
-    """Stabiliser gains for ``robot`` (seed 001 gives only the filter time constants and the
-    impact thresholds; the rest is ``docs/running.md``)."""
-    dt = robot.control_period
-    b = robot.bushing
-    kp_ankle = robot.servo.kp[4]
-    k_rot = b.k_rot if b is not None else 1e5
-    k_e = 1.0 / (1.0 / k_rot + 1.0 / kp_ankle)  # bushing in series with the ankle servo
-    k_z = b.k_z / 2 if b is not None else 1e5  # bushing in series with leg/contact (estimate)
-    mass = pattern.params.mass
-    z_c = float(np.mean(pattern.com[:, 2]))
-    c0 = com_in_body(robot, robot.standing_joint_angles())
-    return RunningStabilizerParams(
-        posture=BodyPostureParams.designed(dt, natural_frequency_hz=posture_hz),
-        lip=dataclasses.replace(
-            LIPParams.designed(dt, mass_kg=mass, com_height_m=z_c, natural_frequency_hz=lip_hz),
-            rate_filter_s=lip_rate_filter_s,
-        ),
-        foot_torque=TwoDofParams.foot_torque(k_e, dt, output_limit=0.2),
-        force_difference=TwoDofParams.force_distribution(k_z, dt, output_limit=0.03),
-        impact=dataclasses.replace(
-            ImpactAbsorberParams.scaled_to_weight(mass, dt=dt), max_offset_m=0.04
-        ),
-        sole=LimitSole.rectangle(robot.sole.length, robot.sole.width, mu=robot.friction),
-        body_com=tuple(float(x) for x in c0),
-        contact_force_N=CONTACT_FRACTION * mass * G,
-        **flags,
-    )
-
-
-def leg_stiffness(robot: RobotDescription, pattern: RunningPattern) -> float:
-    """Vertical stiffness of the loaded leg at the pattern's designed force peak [N/m].
-
-    The knee servo (kp) seen at the sole: a vertical force F through hip and ankle loads the
-    knee with F l sin(q_k/2) for thigh = shank = l, so k_knee = kp / (l sin(q_k/2))^2; the hip
-    and ankle pitch servos carry no static torque for such a force. In series with the
-    bushing's k_z. For hrp2lr at the peak (knee 1.62 rad): 1.7e5 and 2e5 N/m -> 9.2e4 N/m
-    (docs/running.md; measured while standing in the ideal simulation: 1.4 mm at 152 N per leg,
-    1.1e5 N/m at knee 1.0 rad, where the formula gives 1.3e5 N/m).
-    """
-    f = pattern.f_d[:, :, 2]
-    i, k = np.unravel_index(int(np.argmax(f)), f.shape)
-    j = LEG_ORDER.index(FEET[int(k)])
-    q_k = float(pattern.q[i, 6 * j + 3]) if pattern.q is not None else robot.nominal_knee
-    geom = robot.leg
-    lever = 0.5 * (geom.thigh + geom.shank) * math.sin(q_k / 2)
-    k_knee = robot.servo.kp[3] / lever**2
-    b = robot.bushing
-    return k_knee if b is None else 1.0 / (1.0 / k_knee + 1.0 / b.k_z)
-
-
-class DesignRelativeAbsorber:
-    """Seed 001's impact absorber (eq. (32)) fed the force in excess of the design.
-
-    Not in seed 001 (docs/running.md): the absorber's input is ``f_z - f_z^d + m g`` instead of
-    ``f_z``, so its thresholds (410/400 N at 31 kg, 1.35/1.32 m g) lie the same 106/96 N
-    (0.035/0.032 m g) above the designed total force as the seed's lie above the weight of a
-    standing robot. With the seed's absolute thresholds the absorber fires in the middle of
-    every support of this pattern (designed peak 1.885 m g = 573 N > 410 N) and shortens the
-    legs by up to its 4 cm limit. Identical to the seed where ``f_z^d = m g``.
-
-    Args:
-        absorber: the :class:`~bipedlab.control.impact.ImpactAbsorber` (seed's thresholds).
-        weight_N: m g of the robot [N], > 0.
-    """
-
-    def __init__(self, absorber: ImpactAbsorber, weight_N: float) -> None:
-        self.absorber = absorber
-        self.weight = check_range("weight_N", weight_N, 0.0, lo_open=True, unit="N")
-        self.f_z_d = weight_N
-
-    def reset(self) -> None:
-        """Reset the absorber; designed force back to the weight."""
-        self.absorber.reset()
-        self.f_z_d = self.weight
-
-    def set_design(self, f_z_d: float) -> None:
-        """The designed total vertical force of this tick [N]."""
-        self.f_z_d = float(f_z_d)
-
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
-        """Same offset for both feet from the excess force [m]."""
-        x = max(float(np.sum(f_z)) - self.f_z_d + self.weight, 0.0)
-        dz = self.absorber.step(x)
-        return np.array([dz, dz])
 
 
 class RunningController:
@@ -424,6 +159,12 @@ class RunningController:
                 "regen_offset",
             )
         }
+
+    def initial_q(self) -> np.ndarray:
+        """The pattern's first joint angles (12,) [rad] (stand the robot there first)."""
+        q0 = self.pattern.q
+        assert q0 is not None  # checked at construction
+        return q0[0].copy()
 
     def _clock(self, f_z: np.ndarray) -> int:
         """The pattern sample of this tick; advances the pattern clock.
@@ -621,19 +362,3 @@ class RunningController:
                 q[6 * j : 6 * j + 6] = q_d[6 * j : 6 * j + 6]
                 sat = True
         return q, sat
-
-
-def make_stabilizer(
-    robot: RobotDescription,
-    pattern: RunningPattern,
-    *,
-    landing: FootLandingController | None = None,
-    design_relative_impact: bool = False,
-    **kw: Any,
-) -> RunningStabilizer:
-    """A :class:`RunningStabilizer` with :func:`stabilizer_params` (gains and flags in kw);
-    ``design_relative_impact`` puts a :class:`DesignRelativeAbsorber` in the landing slot."""
-    prm = stabilizer_params(robot, pattern, **kw)
-    if landing is None and design_relative_impact:
-        landing = DesignRelativeAbsorber(ImpactAbsorber(prm.impact), pattern.params.mass * G)
-    return RunningStabilizer(prm, landing=landing)

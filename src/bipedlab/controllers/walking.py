@@ -1,0 +1,322 @@
+"""The platform's walker: pattern playback through inverse kinematics, stabilised by feedback.
+
+**Pure numpy - never imports MuJoCo.** The feedback itself is
+:class:`bipedlab.control.walking.WalkingStabilizer`; this class adapts it to a
+:class:`bipedlab.patterns.WalkingPattern` and a :class:`~bipedlab.robots.RobotDescription`.
+
+Per tick (sample ``k`` of a pattern whose ``dt`` is the control period):
+
+1. *Feed-forward*: the pattern's feet and body, with the body origin shifted (once, at
+   construction) so that the **whole-body** CoM of the robot's mass model
+   (:func:`bipedlab.robots.com_in_body`) follows the pattern's CoM, not the body origin
+   (seed 000 assumes CoM = body origin; with legs of 40-55 % of the mass the swing leg moves the
+   CoM by a centimetre). Three fixed-point iterations.
+2. *ZMP/DCM body-shift feedback*: the measured ZMP (foot sensors, feet at their planned poses)
+   against the planned one shifts the body horizontally
+   (:class:`bipedlab.control.walking.ZmpDcmFeedback`).
+3. *Foot damping* (ankle torque control on the foot sensors,
+   :class:`bipedlab.control.walking.FootDamping`): each loaded support foot is rotated so that
+   its measured torque follows the desired one (CoP on the desired ZMP in single support, at
+   the sole point in double support).
+4. Inverse kinematics of both legs (:func:`bipedlab.kinematics.leg_ik`) gives the servo
+   references.
+
+Gains: :meth:`WalkingControllerParams.for_robot` derives them from the robot's description
+(servo and bushing stiffness, mass, CoM height; docs/robots.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bipedlab._constants import GRAVITY
+from bipedlab._errors import ParameterError
+from bipedlab._params import check_int, check_range
+from bipedlab.control.walking import WalkingStabilizer, WalkingStabilizerParams
+from bipedlab.controllers._types import JointCommand, Observation
+from bipedlab.kinematics import LEG_ORDER, leg_ik, rot_x, rot_y, rpy_to_matrix
+from bipedlab.patterns import WalkingPattern
+from bipedlab.robots import RobotDescription, com_in_body, pattern_com_height
+
+__all__ = ["WalkingController", "WalkingControllerParams", "robot_stiffness"]
+
+
+def _series(*k: float) -> float:
+    return 1.0 / sum(1.0 / x for x in k)
+
+
+def robot_stiffness(robot: RobotDescription) -> tuple[float, float]:
+    """Stiffness numbers of the gain design, from the description [N m/rad].
+
+    Returns:
+        ``(ankle, rocking)``: *ankle*, the foot torque per commanded foot rotation with the
+        foot on the ground, the ankle servo (the smaller of roll and pitch) in series with the
+        bushing if any; *rocking*, the whole robot tilting sideways on one foot, the hip-roll
+        and ankle-roll servos and the bushing in series (the softest direction: the pitch
+        chain has three servos in parallel paths of larger lever arms).
+    """
+    kp = robot.servo.kp
+    ankle = min(kp[4], kp[5])
+    rock = [kp[1], kp[5]]
+    if robot.bushing is not None:
+        ankle = _series(ankle, robot.bushing.k_rot)
+        rock.append(robot.bushing.k_rot)
+    return ankle, _series(*rock)
+
+
+@dataclass(frozen=True)
+class WalkingControllerParams:
+    """Gains of :class:`WalkingController`.
+
+    Attributes:
+        stabilizer: ZMP/DCM body-shift feedback and foot damping
+            (:class:`bipedlab.control.walking.WalkingStabilizerParams`, which checks its own
+            ranges and units); its ``dt`` must be the control period.
+        com_iterations: fixed-point iterations of the whole-body CoM correction [-], in [0, 10]
+            (0: body origin = pattern CoM + pattern body offset).
+        min_force: vertical force above which a foot counts as loaded [N], > 0.
+    """
+
+    stabilizer: WalkingStabilizerParams
+    com_iterations: int = 3
+    min_force: float = 2.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.stabilizer, WalkingStabilizerParams):
+            raise ParameterError("stabilizer", "a WalkingStabilizerParams", self.stabilizer)
+        check_int("com_iterations", self.com_iterations, 0, 10)
+        check_range("min_force", self.min_force, 0.0, lo_open=True, unit="N")
+
+    @classmethod
+    def open_loop(cls, robot: RobotDescription) -> WalkingControllerParams:
+        """Feedback off: CoM-corrected pattern playback only (the walker before the
+        stabiliser; kept as a baseline)."""
+        omega = math.sqrt(GRAVITY / pattern_com_height(robot))
+        off = WalkingStabilizerParams(
+            omega=omega,
+            k_zmp=0.0,
+            k_dcm=0.0,
+            t_bias=1.0,
+            max_shift=0.25 * robot.sole.length,
+            foot_damping=0.0,
+            dt=robot.control_period,
+        )
+        return cls(stabilizer=off, min_force=0.04 * robot.mass * GRAVITY)
+
+    @classmethod
+    def for_robot(
+        cls, robot: RobotDescription, *, com_height: float | None = None
+    ) -> WalkingControllerParams:
+        """Gains derived from ``robot`` by :meth:`WalkingStabilizerParams.design`
+        (docs/robots.md): stiffnesses from :func:`robot_stiffness`, the rocking mode damped to
+        zeta = 0.3, foot-torque time constant 50 ms, recovery 0.2 s, DCM rate = omega.
+
+        Args:
+            robot: The robot.
+            com_height: CoM height of the pattern [m] (default: the standing posture's).
+        """
+        if com_height is None:
+            com_height = pattern_com_height(robot)
+        ankle, rock = robot_stiffness(robot)
+        d = WalkingStabilizerParams.design(
+            com_height=com_height,
+            mass=robot.mass,
+            dt=robot.control_period,
+            ankle_stiffness=ankle,
+            rocking_stiffness=rock,
+            sole_length=robot.sole.length,
+        )
+        return cls(stabilizer=d, min_force=0.04 * robot.mass * GRAVITY)
+
+
+class WalkingController:
+    """Pattern playback + ZMP/DCM body-shift feedback + foot damping (module docstring).
+
+    Args:
+        robot: The robot description (leg geometry and mass model).
+        pattern: A :class:`bipedlab.patterns.WalkingPattern` sampled at the control period.
+        params: Gains (default :meth:`WalkingControllerParams.for_robot` at the pattern's CoM
+            height).
+        control_period: The loop's period [s]; must equal ``pattern.dt``.
+
+    The controller plays the pattern once; after its last sample it holds the final pose.
+    Public arrays read by adapters (e.g. the landing experiment): ``body_p``, ``body_R``,
+    ``foot_p``, ``foot_R``, ``q_ff``, and per tick ``shift`` (2,) and ``foot_rot`` (2, 2).
+    """
+
+    def __init__(
+        self,
+        robot: RobotDescription,
+        pattern: WalkingPattern,
+        params: WalkingControllerParams | None = None,
+        *,
+        control_period: float | None = None,
+    ) -> None:
+        self.robot = robot
+        self.pattern = pattern
+        dt = robot.control_period if control_period is None else control_period
+        if abs(pattern.dt - dt) > 1e-12:
+            raise ParameterError("pattern.dt", f"the control period {dt:g} s", pattern.dt)
+        z_c = float(np.mean(np.asarray(pattern.com, float)[:, 2]))
+        self.params = params or WalkingControllerParams.for_robot(robot, com_height=z_c)
+        self.dt = dt
+        prm = self.params
+        if abs(prm.stabilizer.dt - dt) > 1e-12:
+            raise ParameterError(
+                "params.stabilizer.dt", f"the control period {dt:g} s", prm.stabilizer.dt
+            )
+        self.stabilizer_params = prm.stabilizer
+        sole = robot.sole
+        # CoP targets stay 1 cm (hansaram7: 20 % of the half size) inside the sole edges
+        cop_lim = (
+            max(0.0, min(0.8 * sole.length / 2, sole.length / 2 - 0.01)),
+            max(0.0, min(0.8 * sole.width / 2, sole.width / 2 - 0.01)),
+        )
+        self.stabilizer = WalkingStabilizer(
+            self.stabilizer_params, cop_limit=cop_lim, min_force=prm.min_force
+        )
+        self._prepare()
+        self.reset()
+
+    # ------------------------------------------------------------------ offline part
+    def _prepare(self) -> None:
+        pat, robot = self.pattern, self.robot
+        n = len(pat.t)
+        self.n = n
+        self.body_R = np.stack([rpy_to_matrix(*r) for r in pat.body_rpy])
+        self.foot_p = np.stack([pat.foot_pos[s] for s in LEG_ORDER], axis=1)  # (n, 2, 3)
+        self.foot_R = np.stack(
+            [np.stack([rpy_to_matrix(*r) for r in pat.foot_rpy[s]]) for s in LEG_ORDER], axis=1
+        )
+        self.support = np.stack([pat.support[s] for s in LEG_ORDER], axis=1)
+        self.zmp_ref = np.asarray(pat.zmp_ref, float)
+        self._com_ref = np.asarray(pat.com, float)
+        self._phase = np.stack([np.asarray(pat.phase[s], float) for s in ("left", "right")], axis=1)
+        if self.params.com_iterations > 0:
+            # start from the CoM offset of the standing posture, then iterate
+            c0 = com_in_body(robot, robot.standing_joint_angles())
+            body = np.asarray(pat.com, float) - np.einsum("nij,j->ni", self.body_R, c0)
+        else:
+            body = np.asarray(pat.body_pos, float).copy()
+        q = self._ik_all(body, clamp=self.params.com_iterations > 0)
+        for it in range(self.params.com_iterations):
+            c_b = com_in_body(robot, q)
+            com = body + np.einsum("nij,nj->ni", self.body_R, c_b)
+            body += pat.com - com
+            q = self._ik_all(body, clamp=it < self.params.com_iterations - 1)
+        self.body_p = body
+        self.q_ff = q
+        # per-foot constant pieces of the measured-ZMP computation
+        self._foot_R_T = np.transpose(self.foot_R, (0, 1, 3, 2))
+
+    def _ik_all(self, body: np.ndarray, *, clamp: bool = False) -> np.ndarray:
+        geom = self.robot.leg
+        q = np.empty((self.n, 12))
+        for i in range(self.n):
+            Rb = self.body_R[i]
+            for j, side in enumerate(LEG_ORDER):
+                q[i, 6 * j : 6 * j + 6] = leg_ik(
+                    geom,
+                    Rb.T @ (self.foot_p[i, j] - body[i]),
+                    Rb.T @ self.foot_R[i, j],
+                    side,
+                    clamp=clamp,
+                )
+        return q
+
+    # ------------------------------------------------------------------ per tick
+    def reset(self) -> None:
+        """Back to the pattern's first sample, feedback states zero."""
+        self.k = 0
+        self.stabilizer.reset()
+        self.shift = np.zeros(2)
+        self.foot_rot = np.zeros((2, 2))  # per foot: roll, pitch correction [rad]
+
+    @property
+    def initial_base_xy(self) -> tuple[float, float]:
+        """Horizontal body-origin position of the first sample [m] (where the simulator must
+        place the robot so that its feet stand on the planned footholds)."""
+        return float(self.body_p[0, 0]), float(self.body_p[0, 1])
+
+    def initial_q(self) -> np.ndarray:
+        """Joint references of the first sample (put the robot there before starting)."""
+        return self.q_ff[0].copy()
+
+    @property
+    def q_initial(self) -> np.ndarray:
+        """Same as :meth:`initial_q` (kept for compatibility)."""
+        return self.initial_q()
+
+    def measured_zmp(self, obs: Observation, i: int) -> tuple[np.ndarray, np.ndarray, float]:
+        """ZMP from the foot sensors with the feet at their planned poses (world, (2,) [m]),
+        the per-foot CoP in the sole frames (2, 2) and the total vertical force [N]."""
+        fz = obs.foot_force[:, 2]
+        tq = obs.foot_torque
+        thr = self.params.min_force
+        cop = np.full((2, 2), np.nan)
+        px = py = tot = 0.0
+        for j in range(2):
+            f = float(fz[j])
+            if f > thr:
+                cx = -float(tq[j, 1]) / f
+                cy = float(tq[j, 0]) / f
+                cop[j, 0], cop[j, 1] = cx, cy
+                R = self.foot_R[i, j]
+                P = self.foot_p[i, j]
+                px += f * (P[0] + R[0, 0] * cx + R[0, 1] * cy)
+                py += f * (P[1] + R[1, 0] * cx + R[1, 1] * cy)
+                tot += f
+        if tot <= 0.0:
+            return np.full(2, np.nan), cop, 0.0
+        return np.array([px / tot, py / tot]), cop, tot
+
+    def step(self, obs: Observation) -> JointCommand:
+        """One control tick: sensor readings in, joint references out."""
+        i = min(self.k, self.n - 1)
+        self.k += 1
+        zmp, _, _ = self.measured_zmp(obs, i)
+        zr = self.zmp_ref[i]
+        corr = self.stabilizer.step(
+            zmp,
+            zr,
+            obs.foot_torque,
+            obs.foot_force[:, 2],
+            self.foot_p[i],
+            self.foot_R[i],
+            self.support[i],
+        )
+        self.shift = corr.body_shift
+        self.foot_rot = corr.foot_rotation
+        # IK only when some correction is active; else the precomputed angles
+        if self.shift.any() or self.foot_rot.any():
+            body = self.body_p[i].copy()
+            body[0] += self.shift[0]
+            body[1] += self.shift[1]
+            RbT = self.body_R[i].T
+            q = np.empty(12)
+            geom = self.robot.leg
+            for j, side in enumerate(LEG_ORDER):
+                Rf = self.foot_R[i, j]
+                r = self.foot_rot[j]
+                if r[0] != 0.0 or r[1] != 0.0:
+                    Rf = Rf @ rot_x(r[0]) @ rot_y(r[1])
+                q[6 * j : 6 * j + 6] = leg_ik(
+                    geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True
+                )
+        else:
+            q = self.q_ff[i]
+        ref = {
+            "zmp_ref": zr,
+            "zmp_meas": zmp,
+            "zmp_des": corr.zmp_desired,
+            "com_ref": self._com_ref[i],
+            "body_shift": self.shift.copy(),
+            "foot_rot": self.foot_rot.reshape(-1).copy(),
+            "phase_left": self._phase[i, 0],
+            "phase_right": self._phase[i, 1],
+            "foot_z_ref": self.foot_p[i, :, 2].copy(),
+        }
+        return JointCommand(q=q, ref=ref)

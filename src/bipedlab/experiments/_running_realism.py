@@ -1,0 +1,85 @@
+"""The running experiment's realism: how the simulated robot and the pattern's model differ from
+the robot the controller was designed for (servo lag, sole compliance, model errors, noise,
+friction; ``docs/running.md``). An experiment concern: the controller never sees these knobs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from bipedlab._params import check_int, check_range
+from bipedlab.robots import Link, RobotDescription, get_robot
+
+__all__ = ["RunningRealism", "pattern_model", "sim_robot"]
+
+
+@dataclass(frozen=True)
+class RunningRealism:
+    """The differences between the simulated robot and the pattern's world (``docs/running.md``).
+
+    Attributes:
+        servo_delay_s: delay between a reference and the servo acting on it [s], in [0, 0.1].
+            Default 0.01: the PD servos (kp 8000 N m/rad against a leg's inertia) add their own
+            ~10-20 ms tracking lag, so the total lag is in seed 001's measured 20-30 ms.
+        bushing_scale: multiplier of the rubber bushing's stiffness (sole compliance) [-], in
+            [0.05, 20]; 1 = the robot's 2e5 N/m, 2e4 N m/rad.
+        mass_error: relative error of the total mass in the pattern's model [-], in [-0.5, 0.5]
+            (+0.05: the pattern believes the robot 5 % heavier).
+        com_error_m: forward error of the body's CoM in the pattern's model [m], in
+            [-0.1, 0.1] (the pattern believes the torso CoM this far ahead of the truth).
+        noise: sensor noise of the robot's documented levels (seeded).
+        friction: sole-floor Coulomb friction coefficient [-], in (0, 5].
+        seed: seed of the sensor noise [-], >= 0.
+    """
+
+    servo_delay_s: float = 0.01
+    bushing_scale: float = 1.0
+    mass_error: float = 0.05
+    com_error_m: float = 0.01
+    noise: bool = True
+    friction: float = 0.8
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        check_range("servo_delay_s", self.servo_delay_s, 0.0, 0.1, unit="s")
+        check_range("bushing_scale", self.bushing_scale, 0.05, 20.0)
+        check_range("mass_error", self.mass_error, -0.5, 0.5)
+        check_range("com_error_m", self.com_error_m, -0.1, 0.1, unit="m")
+        check_range("friction", self.friction, 0.0, 5.0, lo_open=True)
+        check_int("seed", self.seed, 0)
+
+    @classmethod
+    def ideal(cls) -> RunningRealism:
+        """No lag, no noise, exact model, the robot's bushing, friction 1.0."""
+        return cls(servo_delay_s=0.0, mass_error=0.0, com_error_m=0.0, noise=False, friction=1.0)
+
+
+def sim_robot(realism: RunningRealism, base: str | RobotDescription = "hrp2lr") -> RobotDescription:
+    """The simulated robot: ``base`` with the realism's friction and bushing stiffness."""
+    d = get_robot(base)
+    b = d.bushing
+    if b is not None and realism.bushing_scale != 1.0:
+        s = realism.bushing_scale
+        b = dataclasses.replace(b, k_z=b.k_z * s, k_rot=b.k_rot * s)
+    return dataclasses.replace(d, friction=realism.friction, bushing=b)
+
+
+def pattern_model(robot: RobotDescription, realism: RunningRealism) -> RobotDescription:
+    """The robot as the pattern believes it: body-link masses scaled so that the total mass is
+    off by ``mass_error``, and the body links' CoM shifted forward by ``com_error_m``."""
+    m_true = robot.mass
+    extra = realism.mass_error * m_true
+    m_body = sum(lk.mass for lk in robot.body_links)
+    scale = (m_body + extra) / m_body
+    links = tuple(
+        Link(
+            lk.name,
+            lk.mass * scale,
+            lk.size,
+            (lk.pos[0] + realism.com_error_m, lk.pos[1], lk.pos[2]),
+            lk.rgba,
+        )
+        for lk in robot.body_links
+    )
+    return dataclasses.replace(robot, body_links=links)
