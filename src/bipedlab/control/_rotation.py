@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from bipedlab._typing import FloatArray
 from bipedlab.kinematics._rotations import matrix_to_rpy
 from bipedlab.kinematics._rotations import rpy_to_matrix as rpy_matrix
 
 __all__ = ["matrix_rpy", "rpy_matrix"]
 
 
-def matrix_rpy(r: np.ndarray) -> tuple[float, float, float]:
+def matrix_rpy(r: FloatArray) -> tuple[float, float, float]:
     """Inverse of :func:`rpy_matrix` (pitch in [-pi/2, pi/2]) as a tuple of floats."""
     roll, pitch, yaw = matrix_to_rpy(np.asarray(r, dtype=float))
     return float(roll), float(pitch), float(yaw)

@@ -19,6 +19,7 @@ import numpy as np
 from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.filters import FirstOrderLowPass
 
 __all__ = ["ContactPhase", "ContactPhaseDetector", "ContactPhaseParams"]
@@ -118,7 +119,7 @@ class ContactPhaseDetector:
         """Whether the foot is in CONTACT or SUPPORT."""
         return self.phase is not ContactPhase.SWING
 
-    def step(self, fsr: float | np.ndarray) -> ContactPhase:
+    def step(self, fsr: float | FloatArray) -> ContactPhase:
         """One tick with the FSR readings of the foot (one value or an array, summed) [N]."""
         p = self.params
         raw = float(np.sum(np.asarray(fsr, dtype=float)))

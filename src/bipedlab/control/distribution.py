@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 
 __all__ = ["Distribution", "RunPhase", "distribute_torque", "foot_elevation", "trim"]
 
@@ -42,15 +43,15 @@ class Distribution:
         gamma: share of the right foot, in [0, 1] (1 at right support).
     """
 
-    tau_s: np.ndarray
+    tau_s: FloatArray
     df_z_s: float
     gamma: float
 
 
 def distribute_torque(
     phase: RunPhase,
-    tau_bar: np.ndarray,
-    f_d: np.ndarray,
+    tau_bar: FloatArray,
+    f_d: FloatArray,
     w: float,
     *,
     min_total_force_N: float = 1.0,
@@ -95,10 +96,13 @@ def distribute_torque(
     return Distribution(tau, dfs, gamma)
 
 
-def foot_elevation(p_z_d: np.ndarray, dz_a: float | np.ndarray, dz_b: float) -> np.ndarray:
+def foot_elevation(p_z_d: FloatArray, dz_a: float | FloatArray, dz_b: float) -> FloatArray:
     """Eqs. (34)-(35): p_1z^s = p_1z^d + dz_a + dz_b/2, p_2z^s = p_2z^d + dz_a - dz_b/2 [m].
 
     ``dz_a`` may be one value (the impact absorber) or one per foot (a PO/PC per foot).
     """
     pz = np.asarray(p_z_d, float)
-    return pz + np.broadcast_to(np.asarray(dz_a, float), (2,)) + np.array([0.5, -0.5]) * dz_b
+    out: FloatArray = (
+        pz + np.broadcast_to(np.asarray(dz_a, float), (2,)) + np.array([0.5, -0.5]) * dz_b
+    )
+    return out

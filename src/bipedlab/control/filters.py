@@ -22,11 +22,12 @@ import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 
 __all__ = ["FirstOrderLowPass", "DiscreteFirstOrder", "first_order_lag_zoh"]
 
 
-def _as_state(value: float | np.ndarray) -> float | np.ndarray:
+def _as_state(value: float | FloatArray) -> float | FloatArray:
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise ParameterError("value", "finite number(s)", value)
@@ -50,18 +51,18 @@ class FirstOrderLowPass:
         self.time_constant_s = check_range("time_constant_s", time_constant_s, 0.0, unit="s")
         self.dt = check_range("dt", dt, 0.0, lo_open=True, unit="s")
         self.a = 0.0 if self.time_constant_s == 0.0 else math.exp(-self.dt / self.time_constant_s)
-        self._y: float | np.ndarray = 0.0
+        self._y: float | FloatArray = 0.0
 
     @property
-    def value(self) -> float | np.ndarray:
+    def value(self) -> float | FloatArray:
         """The current output y[k]."""
         return self._y
 
-    def reset(self, value: float | np.ndarray = 0.0) -> None:
+    def reset(self, value: float | FloatArray = 0.0) -> None:
         """Set the state (and output) to ``value`` (scalar or array)."""
         self._y = _as_state(value)
 
-    def step(self, x: float | np.ndarray) -> float | np.ndarray:
+    def step(self, x: float | FloatArray) -> float | FloatArray:
         """Advance one sample with input ``x`` held over it; return the new output."""
         y = self.a * self._y + (1.0 - self.a) * np.asarray(x, dtype=float)
         self._y = float(y) if np.ndim(y) == 0 else y
@@ -125,14 +126,14 @@ class DiscreteFirstOrderFilter:
 
     def __init__(self, coeffs: DiscreteFirstOrder) -> None:
         self.coeffs = coeffs
-        self._y: float | np.ndarray = 0.0
-        self._x: float | np.ndarray = 0.0
+        self._y: float | FloatArray = 0.0
+        self._x: float | FloatArray = 0.0
 
     def reset(
         self,
-        value: float | np.ndarray = 0.0,
+        value: float | FloatArray = 0.0,
         *,
-        input_value: float | np.ndarray | None = None,
+        input_value: float | FloatArray | None = None,
     ) -> None:
         """Set the previous output to ``value`` and the previous input to ``input_value``.
 
@@ -145,7 +146,7 @@ class DiscreteFirstOrderFilter:
             input_value = 0.0 * np.asarray(self._y) if (g == 0.0 or math.isinf(g)) else self._y / g
         self._x = _as_state(input_value)
 
-    def step(self, x: float | np.ndarray) -> float | np.ndarray:
+    def step(self, x: float | FloatArray) -> float | FloatArray:
         """One sample: ``y[k] = -a1 y[k-1] + b0 x[k] + b1 x[k-1]``."""
         c = self.coeffs
         xa = np.asarray(x, dtype=float)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from bipedlab._typing import BoolArray, FloatArray
 from bipedlab.control._rotation import rpy_matrix
 from bipedlab.control.twodof import TwoDofParams, TwoDofTorqueController
 
@@ -39,8 +40,8 @@ class FootTorqueControl:
         self.angles = np.zeros((2, 2))
 
     def step(
-        self, tau: np.ndarray, tau_s: np.ndarray, r_feet_d: np.ndarray, in_contact: np.ndarray
-    ) -> np.ndarray:
+        self, tau: FloatArray, tau_s: FloatArray, r_feet_d: FloatArray, in_contact: BoolArray
+    ) -> FloatArray:
         """One tick.
 
         Args:

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.damping import damping_step
 from bipedlab.control.switching import SmoothSwitch
 
@@ -98,7 +99,7 @@ class ImpactAbsorber:
         self.dz = dz
         return dz
 
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
+    def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
         """Common per-foot interface of the running stabiliser: the same dz_a for both feet."""
         dz = self.step(float(np.sum(f_z)))
         return np.array([dz, dz])

@@ -17,6 +17,7 @@ import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 
 __all__ = ["ContactLimitReport", "SoleGeometry", "check_contact_limits"]
 
@@ -81,7 +82,7 @@ class ContactLimitReport:
         return not self.violated
 
 
-def check_contact_limits(f: np.ndarray, tau: np.ndarray, sole: SoleGeometry) -> ContactLimitReport:
+def check_contact_limits(f: FloatArray, tau: FloatArray, sole: SoleGeometry) -> ContactLimitReport:
     """Check eqs. (6)-(7) for one foot wrench (f [N], tau [N m], each length 3)."""
     ff = np.asarray(f, float).reshape(-1)
     tt = np.asarray(tau, float).reshape(-1)

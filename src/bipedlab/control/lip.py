@@ -22,6 +22,7 @@ import numpy as np
 from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.filters import FirstOrderLowPass
 
 __all__ = ["LIPParams", "LIPStabilizer"]
@@ -101,14 +102,14 @@ class LIPStabilizer:
 
     def reset(self) -> None:
         """Forget the previous error and its rate."""
-        self._prev: np.ndarray | None = None
+        self._prev: FloatArray | None = None
         self._rate_lp.reset(np.zeros(3))
         self.error = np.zeros(3)
         self.error_rate = np.zeros(3)
 
     def step(
-        self, p_feet: np.ndarray, p_feet_d: np.ndarray, p_b_in: np.ndarray | None = None
-    ) -> np.ndarray:
+        self, p_feet: FloatArray, p_feet_d: FloatArray, p_b_in: FloatArray | None = None
+    ) -> FloatArray:
         """One tick.
 
         Args:

@@ -341,7 +341,7 @@ class PassivityObserverController:
                 self._w = 0.0  # PO reset (seed 000 section IV-C)
                 self._offset = new_offset  # the return of eq. (11) starts at rest
         else:
-            wo = self._w + (f * dz2 if self.mode is LandingMode.CONTACT else 0.0)
+            wo = self._w  # no prediction outside the contact phase
             new_offset = self._recover(f if total_force_N is None else total_force_N)
             dz_pc = new_offset
             z1n = z2n + new_offset

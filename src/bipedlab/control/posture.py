@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control._rotation import rpy_matrix
 
 __all__ = ["BodyPostureController", "BodyPostureParams", "body_pose"]
@@ -68,12 +69,12 @@ class BodyPostureParams:
 
 
 def body_pose(
-    r_b_d: np.ndarray,
-    c_bar: np.ndarray,
+    r_b_d: FloatArray,
+    c_bar: FloatArray,
     dphi: float,
     dtheta: float,
-    p_b_in: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
+    p_b_in: FloatArray | None = None,
+) -> tuple[FloatArray, FloatArray]:
     """Eqs. (14)-(16): (p_B^s, R_B^s) from R_B^d, the body CoM c in the base frame and the
     additional rotation; ``p_B^in`` defaults to the origin (seed 001 section III-B)."""
     rd = np.asarray(r_b_d, dtype=float)
@@ -101,8 +102,8 @@ class BodyPostureController:
         self.accel = np.zeros(2)
 
     def step(
-        self, rp: np.ndarray, rp_d: np.ndarray, gyro: np.ndarray, gyro_d: np.ndarray
-    ) -> np.ndarray:
+        self, rp: FloatArray, rp_d: FloatArray, gyro: FloatArray, gyro_d: FloatArray
+    ) -> FloatArray:
         """One tick.
 
         Args:

@@ -14,6 +14,7 @@ from typing import Protocol
 import numpy as np
 
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.distribution import RunPhase, distribute_torque, foot_elevation
 from bipedlab.control.foot_torque import FootTorqueControl
 from bipedlab.control.force_difference import VerticalForceDifferenceControl
@@ -39,7 +40,7 @@ class FootLandingController(Protocol):
 
     def reset(self) -> None: ...
 
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
+    def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
         """Vertical foot forces (2,) [N] and planned foot heights (2,) [m] -> offsets (2,) [m]."""
         ...
 
@@ -55,7 +56,7 @@ class PoPcFeet:
         for pc in self._pc:
             pc.reset()
 
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
+    def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
         """Offsets z1(k+1) - z2(k+1) of both feet [m]."""
         fz = np.maximum(np.asarray(f_z, float), 0.0)
         zp = np.asarray(z_plan_next, float)
@@ -117,38 +118,38 @@ class RunningInputs:
     """
 
     phase: RunPhase
-    f_d: np.ndarray
-    tau_d: np.ndarray
-    f: np.ndarray
-    tau: np.ndarray
-    rp: np.ndarray
-    rp_d: np.ndarray
-    gyro: np.ndarray
-    gyro_d: np.ndarray
-    r_body_d: np.ndarray
-    p_feet: np.ndarray
-    r_feet: np.ndarray
-    p_feet_d: np.ndarray
-    r_feet_d: np.ndarray
+    f_d: FloatArray
+    tau_d: FloatArray
+    f: FloatArray
+    tau: FloatArray
+    rp: FloatArray
+    rp_d: FloatArray
+    gyro: FloatArray
+    gyro_d: FloatArray
+    r_body_d: FloatArray
+    p_feet: FloatArray
+    r_feet: FloatArray
+    p_feet_d: FloatArray
+    r_feet_d: FloatArray
 
 
 @dataclass
 class RunningOutputs:
     """One tick's outputs (inputs of the IK, eq. (3)) and diagnostics."""
 
-    p_body: np.ndarray
-    r_body: np.ndarray
-    p_feet: np.ndarray
-    r_feet: np.ndarray
-    posture_angles: np.ndarray
-    lip_error: np.ndarray
-    tau_bar: np.ndarray
-    tau_s: np.ndarray
+    p_body: FloatArray
+    r_body: FloatArray
+    p_feet: FloatArray
+    r_feet: FloatArray
+    posture_angles: FloatArray
+    lip_error: FloatArray
+    tau_bar: FloatArray
+    tau_s: FloatArray
     df_z_s: float
     gamma: float
-    dz_a: np.ndarray
+    dz_a: FloatArray
     dz_b: float
-    limits: tuple[ContactLimitReport, ContactLimitReport] = field(default=())  # type: ignore
+    limits: tuple[ContactLimitReport, ...] = field(default=())
 
 
 class RunningStabilizer:
@@ -233,4 +234,4 @@ class RunningStabilizer:
             np.asarray(dz_a, float),
             float(dz_b),
             limits,
-        )  # type: ignore[arg-type]
+        )

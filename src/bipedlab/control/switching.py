@@ -18,6 +18,7 @@ import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 
 __all__ = ["SmoothSwitch"]
 
@@ -40,7 +41,7 @@ class SmoothSwitch:
         if not self.on_N > self.off_N:
             raise ParameterError("on_N", f"> off_N = {self.off_N:g} N", self.on_N)
 
-    def __call__(self, force_N: float | np.ndarray) -> float | np.ndarray:
+    def __call__(self, force_N: float | FloatArray) -> float | FloatArray:
         """sigma(f) in [0, 1]."""
         f = np.asarray(force_N, dtype=float)
         u = np.clip((f - self.off_N) / (self.on_N - self.off_N), 0.0, 1.0)

@@ -56,6 +56,7 @@ import numpy as np
 from bipedlab._constants import GRAVITY as _G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import BoolArray, FloatArray
 
 __all__ = [
     "FootDamping",
@@ -235,7 +236,7 @@ class ZmpDcmFeedback:
         self.bias = np.zeros(2)
         self.zmp_desired = np.full(2, np.nan)
 
-    def step(self, zmp_meas: np.ndarray, zmp_ref: np.ndarray) -> np.ndarray:
+    def step(self, zmp_meas: FloatArray, zmp_ref: FloatArray) -> FloatArray:
         """One tick: measured and planned ZMP (2,) [m] in, body shift (2,) [m] out.
 
         A non-finite measured ZMP (feet unloaded) holds the shift and the offset estimate.
@@ -272,8 +273,8 @@ class FootDamping:
         self.rotation = np.zeros((2, 2))
 
     def step(
-        self, torque_meas: np.ndarray, torque_des: np.ndarray, active: np.ndarray
-    ) -> np.ndarray:
+        self, torque_meas: FloatArray, torque_des: FloatArray, active: BoolArray
+    ) -> FloatArray:
         """One tick.
 
         Args:
@@ -311,9 +312,9 @@ class WalkingCorrection:
         zmp_desired: the DCM-corrected desired ZMP (2,) [m] (NaN before the first loaded tick).
     """
 
-    body_shift: np.ndarray
-    foot_rotation: np.ndarray
-    zmp_desired: np.ndarray
+    body_shift: FloatArray
+    foot_rotation: FloatArray
+    zmp_desired: FloatArray
 
 
 class WalkingStabilizer:
@@ -351,12 +352,12 @@ class WalkingStabilizer:
 
     def desired_torques(
         self,
-        zmp_des: np.ndarray,
-        fz: np.ndarray,
-        foot_pos: np.ndarray,
-        foot_rot: np.ndarray,
-        support: np.ndarray,
-    ) -> np.ndarray:
+        zmp_des: FloatArray,
+        fz: FloatArray,
+        foot_pos: FloatArray,
+        foot_rot: FloatArray,
+        support: BoolArray,
+    ) -> FloatArray:
         """Desired foot torques (2, 2) [N m] about the sole points (see the class docstring)."""
         tau = np.zeros((2, 2))
         if int(np.count_nonzero(support)) != 1 or not np.all(np.isfinite(zmp_des)):
@@ -373,13 +374,13 @@ class WalkingStabilizer:
 
     def step(
         self,
-        zmp_meas: np.ndarray,
-        zmp_ref: np.ndarray,
-        foot_torque: np.ndarray,
-        fz: np.ndarray,
-        foot_pos: np.ndarray,
-        foot_rot: np.ndarray,
-        support: np.ndarray,
+        zmp_meas: FloatArray,
+        zmp_ref: FloatArray,
+        foot_torque: FloatArray,
+        fz: FloatArray,
+        foot_pos: FloatArray,
+        foot_rot: FloatArray,
+        support: BoolArray,
     ) -> WalkingCorrection:
         """One control tick (arguments as in the class docstring; arrays left foot first)."""
         shift = self.body.step(zmp_meas, zmp_ref)

@@ -21,8 +21,7 @@ from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
 
-import numpy as np
-
+from bipedlab._typing import FloatArray
 from bipedlab.controllers._types import JointCommand, Observation
 
 __all__ = ["Controller"]
@@ -54,7 +53,7 @@ class Controller(Protocol):
         """Back to the first tick; all internal state cleared."""
         ...
 
-    def initial_q(self) -> np.ndarray:
+    def initial_q(self) -> FloatArray:
         """Joint references (12,) [rad] of the first tick (a fresh array)."""
         ...
 

@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from bipedlab._constants import GRAVITY as G
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
 from bipedlab.control.limits import SoleGeometry as LimitSole
 from bipedlab.control.lip import LIPParams
@@ -48,18 +50,16 @@ __all__ = [
 CONTACT_FRACTION = 0.06
 
 
+def _vec3(v: Sequence[float] | FloatArray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
 def mass_model(robot: RobotDescription) -> MassModel:
     """The :class:`~bipedlab.patterns.running.MassModel` of ``robot``: its uniform boxes (as
     the MJCF builder writes them; the sole plate below the bushing rides with the ankle-roll
     frame, the bushing's deflection is neglected)."""
-    body = tuple(
-        (lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
-        for lk in robot.body_links
-    )
-    leg = [
-        (f, lk.mass, tuple(map(float, lk.pos)), tuple(map(float, lk.inertia)))
-        for f, lk in enumerate(robot.leg_links)
-    ]
+    body = tuple((lk.mass, _vec3(lk.pos), _vec3(lk.inertia)) for lk in robot.body_links)
+    leg = [(f, lk.mass, _vec3(lk.pos), _vec3(lk.inertia)) for f, lk in enumerate(robot.leg_links)]
     if robot.bushing is not None:
         s = robot.sole
         plate = Link(
@@ -70,7 +70,7 @@ def mass_model(robot: RobotDescription) -> MassModel:
                 5,
                 robot.sole_link,
                 (s.x_offset, s.y_offset, -robot.leg.ankle_to_sole + s.thickness / 2),
-                tuple(map(float, plate.inertia)),
+                _vec3(plate.inertia),
             )
         )
     return MassModel(body=body, leg=tuple(leg))
@@ -146,7 +146,7 @@ def stabilizer_params(
             ImpactAbsorberParams.scaled_to_weight(mass, dt=dt), max_offset_m=0.04
         ),
         sole=LimitSole.rectangle(robot.sole.length, robot.sole.width, mu=robot.friction),
-        body_com=tuple(float(x) for x in c0),
+        body_com=_vec3(c0),
         contact_force_N=CONTACT_FRACTION * mass * G,
         **flags,
     )
@@ -202,7 +202,7 @@ class DesignRelativeAbsorber:
         """The designed total vertical force of this tick [N]."""
         self.f_z_d = float(f_z_d)
 
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
+    def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
         """Same offset for both feet from the excess force [m]."""
         x = max(float(np.sum(f_z)) - self.f_z_d + self.weight, 0.0)
         dz = self.absorber.step(x)

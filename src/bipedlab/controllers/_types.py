@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bipedlab._typing import BoolArray, FloatArray
+
 __all__ = ["JointCommand", "Observation"]
 
 
@@ -38,17 +40,17 @@ class Observation:
     """
 
     t: float
-    q: np.ndarray
-    dq: np.ndarray
-    accel: np.ndarray
-    gyro: np.ndarray
-    foot_force: np.ndarray
-    foot_torque: np.ndarray
-    fsr: np.ndarray | None = None
-    ft_force: np.ndarray | None = None
-    ft_torque: np.ndarray | None = None
+    q: FloatArray
+    dq: FloatArray
+    accel: FloatArray
+    gyro: FloatArray
+    foot_force: FloatArray
+    foot_torque: FloatArray
+    fsr: FloatArray | None = None
+    ft_force: FloatArray | None = None
+    ft_torque: FloatArray | None = None
 
-    def foot_cop(self, min_force: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    def foot_cop(self, min_force: float = 1.0) -> tuple[FloatArray, BoolArray]:
         """Centre of pressure of each foot in its sole frame, (2, 2) [m], and a (2,) mask of
         the feet carrying more than ``min_force`` [N] (the CoP of an unloaded foot is NaN)."""
         fz = self.foot_force[:, 2]
@@ -69,5 +71,5 @@ class JointCommand:
             small arrays.
     """
 
-    q: np.ndarray
-    ref: dict[str, np.ndarray | float] = field(default_factory=dict)
+    q: FloatArray
+    ref: dict[str, FloatArray | float] = field(default_factory=dict)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bipedlab._errors import ParameterError
+from bipedlab._typing import FloatArray
 from bipedlab.control import (
     ContactPhase,
     ContactPhaseDetector,
@@ -97,7 +98,7 @@ class LandingWalker:
         walker: WalkingController,
         kind: str,
         *,
-        offsets: np.ndarray | None = None,
+        offsets: FloatArray | None = None,
         mass_kg: float,
         damping: DampingLandingParams | None = None,
         popc: PoPcParams | None = None,
@@ -126,7 +127,7 @@ class LandingWalker:
             ft.detector.reset()
             ft.controller.reset()
 
-    def _leg_q(self, i: int, j: int, z_target: float) -> np.ndarray:
+    def _leg_q(self, i: int, j: int, z_target: float) -> FloatArray:
         w = self.walker
         body = w.body_p[i].copy()
         body[:2] += w.shift
@@ -138,7 +139,7 @@ class LandingWalker:
         p[2] = z_target
         return leg_ik(w.robot.leg, Rb.T @ (p - body), Rb.T @ Rf, LEG_ORDER[j], clamp=True)
 
-    def initial_q(self) -> np.ndarray:
+    def initial_q(self) -> FloatArray:
         """Joint references of the first sample with the disturbance offsets applied."""
         q = self.walker.initial_q()
         for j in range(2):

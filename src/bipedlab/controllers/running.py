@@ -13,13 +13,20 @@ import numpy as np
 from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import StateError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.distribution import RunPhase
 from bipedlab.control.running import RunningInputs, RunningStabilizer
 from bipedlab.controllers._running_design import CONTACT_FRACTION, DesignRelativeAbsorber
 from bipedlab.controllers._types import JointCommand, Observation
 from bipedlab.estimation import AttitudeKalman, AttitudeKalmanParams
 from bipedlab.kinematics import LEG_ORDER, feet_fk, leg_ik, rpy_to_matrix
-from bipedlab.patterns.running import FEET, PHASE_CODES, RunningPattern, regenerate_com
+from bipedlab.patterns.running import (
+    FEET,
+    PHASE_CODES,
+    RegeneratedCom,
+    RunningPattern,
+    regenerate_com,
+)
 from bipedlab.robots import RobotDescription, com_in_body
 
 __all__ = ["KALMAN", "RunningController"]
@@ -99,6 +106,7 @@ class RunningController:
         self.regen_vertical = regen_vertical
         if pattern.q is None:
             raise StateError("pattern.q", "joint angles solved by solve_ik()", None)
+        self._q: FloatArray = pattern.q
         self.robot = robot
         self.pattern = pattern
         self.stab = stabilizer
@@ -134,10 +142,10 @@ class RunningController:
         self._held = 0
         self._foot_offset = np.zeros((2, 3))
         self._prev_phase = -1
-        self._win: list[np.ndarray] = []
+        self._win: list[FloatArray] = []
         self._win_foot = -1
-        self._plan = None
-        self.replans: list[tuple[int, np.ndarray, np.ndarray]] = []
+        self._plan: RegeneratedCom | None = None
+        self.replans: list[tuple[int, FloatArray, FloatArray]] = []
         self.kalman.reset()  # angles from the first accelerometer reading
         if self.stab is not None:
             self.stab.reset()
@@ -160,13 +168,12 @@ class RunningController:
             )
         }
 
-    def initial_q(self) -> np.ndarray:
+    def initial_q(self) -> FloatArray:
         """The pattern's first joint angles (12,) [rad] (stand the robot there first)."""
-        q0 = self.pattern.q
-        assert q0 is not None  # checked at construction
-        return q0[0].copy()
+        q: FloatArray = self._q[0].copy()
+        return q
 
-    def _clock(self, f_z: np.ndarray) -> int:
+    def _clock(self, f_z: FloatArray) -> int:
         """The pattern sample of this tick; advances the pattern clock.
 
         With ``touchdown_event`` (not in seed 001, docs/running.md) a flight ends when the
@@ -208,7 +215,7 @@ class RunningController:
         j = min(i + self.lead, len(pat) - 1)
         if self.touchdown_event and self._td[i] >= 0:
             j = min(j, int(self._td[i]) - 1)
-        q_d = pat.q[j]
+        q_d = self._q[j]
         # R_B^d: the pattern's body attitude (roll/pitch that keep the centroidal angular
         # momentum near zero, docs/running.md; upright without the momentum correction)
         r_bd = rpy_to_matrix(*pat.body_rpy[j])
@@ -292,13 +299,13 @@ class RunningController:
     def _regen(
         self,
         i: int,
-        q: np.ndarray,
-        r_b: np.ndarray,
-        p_feet: np.ndarray,
-        q_d: np.ndarray,
-        r_bd: np.ndarray,
-        p_feet_d: np.ndarray,
-    ) -> np.ndarray:
+        q: FloatArray,
+        r_b: FloatArray,
+        p_feet: FloatArray,
+        q_d: FloatArray,
+        r_bd: FloatArray,
+        p_feet_d: FloatArray,
+    ) -> FloatArray:
         """Online re-planning (``regenerate``): the CoM offset of this tick [m] (3,)."""
         pat = self.pattern
         ph = int(pat.phase[i])
@@ -333,17 +340,18 @@ class RunningController:
                     self._win_foot = -1
         p = self._plan
         if p is not None and p.start <= i <= p.end:
-            return p.offset[i - p.start]
+            off: FloatArray = p.offset[i - p.start]
+            return off
         return np.zeros(3)
 
     def _ik(
         self,
-        p_body: np.ndarray,
-        r_body: np.ndarray,
-        p_feet: np.ndarray,
-        r_feet: np.ndarray,
-        q_d: np.ndarray,
-    ) -> tuple[np.ndarray, bool]:
+        p_body: FloatArray,
+        r_body: FloatArray,
+        p_feet: FloatArray,
+        r_feet: FloatArray,
+        q_d: FloatArray,
+    ) -> tuple[FloatArray, bool]:
         """Joint angles for body and feet poses (feet order :data:`FEET`); a leg out of reach
         keeps the pattern's angles (second return value True)."""
         q = np.empty(12)

@@ -35,6 +35,7 @@ import numpy as np
 from bipedlab._constants import GRAVITY
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int, check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.walking import WalkingStabilizer, WalkingStabilizerParams
 from bipedlab.controllers._types import JointCommand, Observation
 from bipedlab.kinematics import LEG_ORDER, leg_ik, rot_x, rot_y, rpy_to_matrix
@@ -207,12 +208,12 @@ class WalkingController:
             com = body + np.einsum("nij,nj->ni", self.body_R, c_b)
             body += pat.com - com
             q = self._ik_all(body, clamp=it < self.params.com_iterations - 1)
-        self.body_p = body
-        self.q_ff = q
+        self.body_p: FloatArray = body
+        self.q_ff: FloatArray = q
         # per-foot constant pieces of the measured-ZMP computation
         self._foot_R_T = np.transpose(self.foot_R, (0, 1, 3, 2))
 
-    def _ik_all(self, body: np.ndarray, *, clamp: bool = False) -> np.ndarray:
+    def _ik_all(self, body: FloatArray, *, clamp: bool = False) -> FloatArray:
         geom = self.robot.leg
         q = np.empty((self.n, 12))
         for i in range(self.n):
@@ -241,16 +242,17 @@ class WalkingController:
         place the robot so that its feet stand on the planned footholds)."""
         return float(self.body_p[0, 0]), float(self.body_p[0, 1])
 
-    def initial_q(self) -> np.ndarray:
+    def initial_q(self) -> FloatArray:
         """Joint references of the first sample (put the robot there before starting)."""
-        return self.q_ff[0].copy()
+        q: FloatArray = self.q_ff[0].copy()
+        return q
 
     @property
-    def q_initial(self) -> np.ndarray:
+    def q_initial(self) -> FloatArray:
         """Same as :meth:`initial_q` (kept for compatibility)."""
         return self.initial_q()
 
-    def measured_zmp(self, obs: Observation, i: int) -> tuple[np.ndarray, np.ndarray, float]:
+    def measured_zmp(self, obs: Observation, i: int) -> tuple[FloatArray, FloatArray, float]:
         """ZMP from the foot sensors with the feet at their planned poses (world, (2,) [m]),
         the per-foot CoP in the sole frames (2, 2) and the total vertical force [N]."""
         fz = obs.foot_force[:, 2]
