@@ -137,7 +137,9 @@ class LandingWalker:
             Rf = Rf @ rot_x(w.foot_rot[j, 0]) @ rot_y(w.foot_rot[j, 1])
         p = w.foot_p[i, j].copy()
         p[2] = z_target
-        return leg_ik(w.robot.leg, Rb.T @ (p - body), Rb.T @ Rf, LEG_ORDER[j], clamp=True)
+        return leg_ik(
+            w.robot.leg, Rb.T @ (p - body), Rb.T @ Rf, LEG_ORDER[j], clamp=True, check=False
+        )
 
     def initial_q(self) -> FloatArray:
         """Joint references of the first sample with the disturbance offsets applied."""

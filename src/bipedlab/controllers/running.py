@@ -8,10 +8,12 @@ Pure numpy (no MuJoCo import): the controller sees only an
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bipedlab._constants import GRAVITY as G
-from bipedlab._errors import StateError
+from bipedlab._errors import ParameterError, StateError
 from bipedlab._params import check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.distribution import RunPhase
@@ -204,7 +206,10 @@ class RunningController:
         roll, pitch = self.kalman.step(obs.gyro, obs.accel, self.dt)
         rp = np.array([roll, pitch])
         r_b = rpy_to_matrix(roll, pitch, 0.0)
-        pl, rl, pr, rr = feet_fk(geom, np.zeros(3), r_b, obs.q)
+        qm = obs.q
+        if qm.shape != (12,) or not math.isfinite(float(qm.sum())):
+            raise ParameterError("obs.q", "12 finite joint angles [rad]", qm)
+        pl, rl, pr, rr = feet_fk(geom, np.zeros(3), r_b, qm, check=False)
         p_feet, r_feet = np.stack([pr, pl]), np.stack([rr, rl])
         f = np.stack([r_feet[k] @ obs.foot_force[_LO[k]] for k in range(2)])
         tau = np.stack([r_feet[k] @ obs.foot_torque[_LO[k]] for k in range(2)])
@@ -220,7 +225,7 @@ class RunningController:
         # momentum near zero, docs/running.md; upright without the momentum correction)
         r_bd = rpy_to_matrix(*pat.body_rpy[j])
         # eqs. (1)-(2): feet relative to p_B^in = origin (right, left order)
-        pl_d, rl_d, pr_d, rr_d = feet_fk(geom, np.zeros(3), r_bd, q_d)
+        pl_d, rl_d, pr_d, rr_d = feet_fk(geom, np.zeros(3), r_bd, q_d, check=False)
         p_feet_d, r_feet_d = np.stack([pr_d, pl_d]), np.stack([rr_d, rl_d])
         # leg-compliance feed-forward (not in seed 001, docs/running.md): lower each sole by
         # its designed vertical force over the leg's stiffness (lengthen the leg)
@@ -358,15 +363,13 @@ class RunningController:
         sat = False
         for j, side in enumerate(LEG_ORDER):
             k = FEET.index(side)
+            pf = r_body.T @ (p_feet[k] - p_body)
+            rf = r_body.T @ r_feet[k]
             try:
-                q[6 * j : 6 * j + 6] = leg_ik(
-                    self.robot.leg,
-                    r_body.T @ (p_feet[k] - p_body),
-                    r_body.T @ r_feet[k],
-                    side,
-                    clamp=True,
-                )
-            except ValueError:  # hip below ankle etc.: keep the pattern's angles
+                if not math.isfinite(float(pf.sum()) + float(rf.sum())):
+                    raise ParameterError("foot pose", "finite", (pf, rf))
+                q[6 * j : 6 * j + 6] = leg_ik(self.robot.leg, pf, rf, side, clamp=True, check=False)
+            except ValueError:  # non-finite, hip below ankle etc.: keep the pattern's angles
                 q[6 * j : 6 * j + 6] = q_d[6 * j : 6 * j + 6]
                 sat = True
         return q, sat

@@ -306,7 +306,7 @@ class WalkingController:
                 if r[0] != 0.0 or r[1] != 0.0:
                     Rf = Rf @ rot_x(r[0]) @ rot_y(r[1])
                 q[6 * j : 6 * j + 6] = leg_ik(
-                    geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True
+                    geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True, check=False
                 )
         else:
             q = self.q_ff[i]

@@ -143,6 +143,7 @@ def leg_ik(
     side: Any,
     *,
     clamp: bool = False,
+    check: bool = True,
 ) -> np.ndarray:
     """Analytic inverse kinematics of one leg.
 
@@ -154,6 +155,9 @@ def leg_ik(
         clamp: If True, a pose out of reach is not an error: the knee is clamped to straight
             (too far) or fully folded (too close) and the rest of the solution keeps the
             hip-ankle direction. Hip-below-ankle poses still raise.
+        check: Validate the inputs (shapes, finite values, ``R_foot`` a rotation). ``False``
+            is for per-tick callers whose inputs are float arrays built from rotations (a
+            controller's hot path): the same result without the checks' cost.
 
     Returns:
         (6,) joint angles [rad], knee ``q4`` in [0, pi].
@@ -163,8 +167,11 @@ def leg_ik(
             the pose and by how much it misses.
         ParameterError: If the inputs are malformed.
     """
-    p = _as_vec3(p_foot, "p_foot")
-    R = _as_rot(R_foot, "R_foot")
+    if check:
+        p = _as_vec3(p_foot, "p_foot")
+        R = _as_rot(R_foot, "R_foot")
+    else:
+        p, R = p_foot, R_foot
     s = side_sign(side)
     A, B, d = geom.thigh, geom.shank, geom.ankle_to_sole
     hip = (0.0, s * geom.hip_offset_y, geom.hip_offset_z)
@@ -176,13 +183,12 @@ def leg_ik(
     rz = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
     C = math.sqrt(rx * rx + ry * ry + rz * rz)
     lo, hi = abs(A - B), A + B
-    name = side_name(side)
     if rz <= 0.0:
-        raise ReachabilityError(name, p, C, lo, hi, "hip below ankle", -rz + 0.0)
+        raise ReachabilityError(side_name(side), p, C, lo, hi, "hip below ankle", -rz + 0.0)
     if C > hi + _REACH_TOL and not clamp:
-        raise ReachabilityError(name, p, C, lo, hi, "too far", C - hi)
+        raise ReachabilityError(side_name(side), p, C, lo, hi, "too far", C - hi)
     if C < lo - _REACH_TOL and not clamp:
-        raise ReachabilityError(name, p, C, lo, hi, "too close", lo - C)
+        raise ReachabilityError(side_name(side), p, C, lo, hi, "too close", lo - C)
     c4 = (C * C - A * A - B * B) / (2.0 * A * B)
     q4 = math.acos(min(1.0, max(-1.0, c4)))
     q6 = math.atan2(ry, rz)
@@ -198,8 +204,19 @@ def leg_ik(
     return np.array([q1, q2, q3, q4, q5, q6])
 
 
+def _leg_pose(geom: LegGeometry, q: np.ndarray, sign: int) -> tuple[np.ndarray, np.ndarray]:
+    """Sole pose of one leg, the same operations as :func:`leg_frames` (no checks, no axes)."""
+    p_hip = np.array([0.0, sign * geom.hip_offset_y, geom.hip_offset_z])
+    R_hip = rot_z(q[0]) @ rot_x(q[1]) @ rot_y(q[2])
+    p_knee = p_hip - geom.thigh * R_hip[:, 2]
+    R_shank = R_hip @ rot_y(q[3])
+    p_ankle = p_knee - geom.shank * R_shank[:, 2]
+    R_foot = R_shank @ rot_y(q[4]) @ rot_x(q[5])
+    return p_ankle - geom.ankle_to_sole * R_foot[:, 2], R_foot
+
+
 def feet_fk(
-    geom: LegGeometry, p_body: Any, R_body: Any, q12: Any
+    geom: LegGeometry, p_body: Any, R_body: Any, q12: Any, *, check: bool = True
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Forward kinematics of both feet in the world frame (seed 001 eq. 1).
 
@@ -210,14 +227,22 @@ def feet_fk(
         q12: Joint angles [rad], left leg (6) then right leg (6), each in
             :data:`~bipedlab.kinematics.LEG_JOINTS` order.
 
+        check: Validate the inputs; ``False`` for per-tick callers that pass float arrays
+            (same result, without the checks' cost).
+
     Returns:
         ``(p_left, R_left, p_right, R_right)`` sole poses in the world.
     """
-    pb = _as_vec3(p_body, "p_body")
-    Rb = _as_rot(R_body, "R_body")
-    q = _as_q(q12, 12, "q12")
-    pl, Rl = leg_fk(geom, q[:6], "left")
-    pr, Rr = leg_fk(geom, q[6:], "right")
+    if check:
+        pb = _as_vec3(p_body, "p_body")
+        Rb = _as_rot(R_body, "R_body")
+        q = _as_q(q12, 12, "q12")
+        pl, Rl = leg_fk(geom, q[:6], "left")
+        pr, Rr = leg_fk(geom, q[6:], "right")
+    else:
+        pb, Rb, q = p_body, R_body, q12
+        pl, Rl = _leg_pose(geom, q[:6], 1)
+        pr, Rr = _leg_pose(geom, q[6:], -1)
     return pb + Rb @ pl, Rb @ Rl, pb + Rb @ pr, Rb @ Rr
 
 
