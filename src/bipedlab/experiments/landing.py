@@ -43,7 +43,6 @@ __all__ = [
     "ground_error_offsets",
     "landing_trial",
     "leg_length_offsets",
-    "register_sweep_task",
     "robustness",
     "run",
     "run_controllers",
@@ -391,19 +390,3 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     )
     metrics = {k: _clean(r.metrics.get(k)) for k in keep}
     return {"status": r.status, "metrics": metrics, "message": r.message}
-
-
-def register_sweep_task() -> None:
-    """Register :func:`landing_trial` as sweep task ``landing_trial`` in this process (through
-    :func:`bipedlab.sweep.register_task`; a built-in entry in the sweep registry is the
-    sweep engine's owner's call, see docs/landing_experiment.md)."""
-    from bipedlab.sweep import register_task
-
-    register_task(
-        "landing_trial",
-        landing_trial,
-        description="seed 000 landing: one hansaram7 walk with a landing controller",
-        params=_TASK_PARAMS,
-        required=("controller",),
-        replace=True,
-    )
