@@ -222,7 +222,7 @@ def test_offline_observer_equals_the_controllers_po(quick):
 
 
 def test_landing_trial_follows_the_task_contract():
-    out = landing_trial({"controller": "popc", "steps": 2}, 3)
+    out = landing_trial({"controller": "popc", "n_steps": 2}, 3)
     # two steps of the seed's gait at the default disturbance: PO/PC walks them (4 cm each)
     assert out["status"] == "ok" and not out["metrics"]["fell"]
     assert out["metrics"]["distance_m"] > 0.04
@@ -238,11 +238,11 @@ def test_tuned_damping_task_is_damping_with_the_tuned_values():
     """``damping_tuned`` is eq. (12) with the ``tuned_*`` values: the same trial (same seed,
     deterministic simulation) as ``damping`` given those values, so bit-equal metrics."""
     tuned = {"tuned_v_mps": 0.05, "tuned_omega_per_s": 4.0, "tuned_sigma_on": 0.8}
-    a = landing_trial({"controller": "damping_tuned", "steps": 2, **tuned}, 5)
+    a = landing_trial({"controller": "damping_tuned", "n_steps": 2, **tuned}, 5)
     b = landing_trial(
         {
             "controller": "damping",
-            "steps": 2,
+            "n_steps": 2,
             "damping_v_mps": 0.05,
             "damping_omega_per_s": 4.0,
             "damping_sigma_on": 0.8,
@@ -251,8 +251,8 @@ def test_tuned_damping_task_is_damping_with_the_tuned_values():
     )
     assert a == b
     # and the tuned values are ignored by the other controllers (so a grid can cross them)
-    assert landing_trial({"controller": "none", "steps": 2, **tuned}, 5) == landing_trial(
-        {"controller": "none", "steps": 2}, 5
+    assert landing_trial({"controller": "none", "n_steps": 2, **tuned}, 5) == landing_trial(
+        {"controller": "none", "n_steps": 2}, 5
     )
     with pytest.raises(ParameterError, match="tuned_omega_per_s"):
         landing_trial(
@@ -260,6 +260,27 @@ def test_tuned_damping_task_is_damping_with_the_tuned_values():
         )
     with pytest.raises(ParameterError, match="controller"):
         landing_trial({"controller": "pid"}, 0)
+
+
+def test_popc_parameters_reach_the_tick_from_a_sweep_dict():
+    """Every PO/PC parameter is a sweep parameter under PoPcParams' own field name (issue 9):
+    the paper's values given explicitly are the default trial (same seed, deterministic
+    simulation: bit-equal metrics), a changed value changes the run, a bad value is rejected
+    by PoPcParams naming the field."""
+    from bipedlab.control import PoPcParams
+
+    p = PoPcParams.from_paper(0.005)
+    base = {"controller": "popc", "n_steps": 2, "ground_error_m": 0.004}
+    explicit = {"dz_pc_max_m": p.dz_pc_max_m, "recovery_K": p.recovery_K, "stable_samples": 5}
+    a = landing_trial({**base, **explicit}, 3)
+    assert a == landing_trial(base, 3)
+    # a 100x smaller stable boundary: the PC's offsets are cut, so the landings differ
+    b = landing_trial({**base, "dz_pc_max_m": p.dz_pc_max_m / 100}, 3)
+    assert b["metrics"] != a["metrics"]
+    with pytest.raises(ParameterError, match="dz_pc_max_m"):
+        landing_trial({**base, "dz_pc_max_m": -1.0}, 0)
+    with pytest.raises(ParameterError, match="n_steps"):
+        landing_trial({"controller": "popc", "n_steps": 0}, 0)
 
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -175,7 +175,7 @@ def tuning_config(
         "repeats": repeats,
         "description": "seed 000 landing: damping control (eq. 12) tuned by grid search at the "
         "nominal condition",
-        "fixed": {"robot": "hansaram7", "steps": steps, "controller": "damping", **NOMINAL},
+        "fixed": {"robot": "hansaram7", "n_steps": steps, "controller": "damping", **NOMINAL},
         "design": {"kind": "grid", "params": {k: _grid_axis(v) for k, v in grid.items()}},
     }
 
@@ -185,7 +185,7 @@ def map_config(
 ) -> dict[str, Any]:
     """One robustness map as a sweep: the four controllers x ``m.x`` x ``m.y``, the other
     parameters nominal, the tuned damping values fixed (the same in every condition)."""
-    fixed: dict[str, Any] = {"robot": "hansaram7", "steps": steps}
+    fixed: dict[str, Any] = {"robot": "hansaram7", "n_steps": steps}
     fixed.update({k: v for k, v in NOMINAL.items() if k not in (m.x, m.y)})
     fixed.update(
         {

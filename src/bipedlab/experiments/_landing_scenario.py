@@ -29,6 +29,7 @@ import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int, check_range
+from bipedlab.control import PoPcParams
 from bipedlab.patterns import FootstepPlan
 
 __all__ = [
@@ -156,9 +157,14 @@ class LandingScenario:
         analysis_start_s: metrics use samples from this pattern time on [s], >= 0 (seed 000
             plots from 2 s on; we count every landing from the first lift-off at 1 s).
         walker_feedback: the walker's ZMP/DCM body-shift feedback and foot damping on
-            (:meth:`bipedlab.sim.WalkingControllerParams.for_robot`) [-]; ``False``: the
-            open-loop pattern playback the experiment first ran on
-            (:meth:`~bipedlab.sim.WalkingControllerParams.open_loop`).
+            (:meth:`bipedlab.controllers.WalkingControllerParams.for_robot`) [-]; ``False``:
+            the open-loop pattern playback the experiment first ran on
+            (:meth:`~bipedlab.controllers.WalkingControllerParams.open_loop`).
+        popc: the PO/PC parameters (:class:`~bipedlab.control.PoPcParams`, which checks its
+            own fields; its ``dt`` must be ``control_period_s``), or ``None`` for
+            :meth:`PoPcParams.from_paper` at the control period.
+
+    Numeric fields are stored as the floats (ints) their checks return.
     """
 
     controller: str = "none"
@@ -177,6 +183,7 @@ class LandingScenario:
     settle_s: float = 0.5
     analysis_start_s: float = 1.0
     walker_feedback: bool = True
+    popc: PoPcParams | None = None
 
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLERS:
@@ -205,6 +212,33 @@ class LandingScenario:
         check_range("analysis_start_s", self.analysis_start_s, 0.0, unit="s")
         if not isinstance(self.walker_feedback, bool):
             raise ParameterError("walker_feedback", "True or False", self.walker_feedback)
+        if self.popc is not None:
+            if not isinstance(self.popc, PoPcParams):
+                raise ParameterError("popc", "a PoPcParams or None", self.popc)
+            if abs(self.popc.dt - dt) > 1e-12:
+                raise ParameterError("popc.dt", f"the control period {dt:g} s", self.popc.dt)
+        self._store_checked()
+
+    def _store_checked(self) -> None:
+        """Numbers as the checks return them (a TOML ``0`` becomes ``0.0``)."""
+        for name in (
+            "ground_error_m",
+            "leg_length_diff_m",
+            "speed_factor",
+            "control_period_s",
+            "fsr_noise_N",
+            "servo_delay_s",
+            "damping_v_mps",
+            "damping_omega_per_s",
+            "damping_sigma_on",
+            "settle_s",
+            "analysis_start_s",
+        ):
+            v = getattr(self, name)
+            if v is not None:
+                object.__setattr__(self, name, float(v))
+        object.__setattr__(self, "n_steps", int(self.n_steps))
+        object.__setattr__(self, "seed", int(self.seed))
 
     def plan(self) -> FootstepPlan:
         """The footstep plan of this trial."""

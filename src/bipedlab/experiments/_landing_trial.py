@@ -164,6 +164,7 @@ def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> T
         offsets=sc.offsets(pat.t),
         mass_kg=mass,
         damping=_damping_params(sc, mass) if sc.controller == "damping" else None,
+        popc=sc.popc,
     )
     obs = sim.reset(ctl.initial_q(), settle_s=sc.settle_s, base_xy=walker.initial_base_xy)
     ctl.reset()

@@ -16,12 +16,15 @@ docs/landing_experiment.md.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
 from typing import Any
 
 from bipedlab._errors import ParameterError
+from bipedlab._params import check_range
+from bipedlab.control import PoPcParams
 from bipedlab.experiments._json import json_clean as _clean
 from bipedlab.experiments._landing_robustness import robustness
 from bipedlab.experiments._landing_scenario import (
@@ -111,8 +114,6 @@ def run_controllers(
     video_dir: Path | None = None,
 ) -> dict[str, TrialResult]:
     """Run ``base`` once per landing controller (same seed, same disturbance)."""
-    import dataclasses
-
     out = {}
     for c in controllers:
         sc = dataclasses.replace(base, controller=c)
@@ -134,7 +135,6 @@ def tune_damping(
     Score (lexicographic): no fall first, then the smallest landing peak, then the fewest
     double contacts. Returns the grid (one row per point) and the best point.
     """
-    import dataclasses
     import itertools
 
     rows = []
@@ -244,8 +244,6 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
         "claims": _claims(ours),
     }
     if not quick:
-        import dataclasses
-
         dist = dataclasses.replace(base, ground_error_m=DISTURBED_GROUND_ERROR_M)
         dres = run_controllers(dist)
         metrics["disturbed"] = {
@@ -273,67 +271,72 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
     return _clean(summary)
 
 
-_TASK_PARAMS = (
-    "controller",
-    "ground_error_m",
-    "ground_height_error",
-    "leg_length_diff_m",
-    "speed_factor",
-    "speed",
-    "fsr_noise_N",
-    "control_period_s",
-    "steps",
-    "noise",
-    "damping_v_mps",
-    "damping_omega_per_s",
-    "damping_sigma_on",
-    "servo_delay_s",
-    "robot",
-    "walker_feedback",
-    "tuned_v_mps",
-    "tuned_omega_per_s",
-    "tuned_sigma_on",
+#: Scenario fields a sweep sets under their own names (all but ``seed``, the task's seed, and
+#: ``popc``, set through its fields below); each is checked once, by :class:`LandingScenario`.
+_SCENARIO_PARAMS: tuple[str, ...] = tuple(
+    f.name for f in dataclasses.fields(LandingScenario) if f.name not in ("seed", "popc")
 )
+#: PO/PC parameters a sweep sets under :class:`~bipedlab.control.PoPcParams`' own field names
+#: (all but ``dt``, the scenario's ``control_period_s``); checked once, by ``PoPcParams``, on
+#: top of :meth:`PoPcParams.from_paper` at the control period.
+_POPC_PARAMS: tuple[str, ...] = tuple(
+    f.name for f in dataclasses.fields(PoPcParams) if f.name != "dt"
+)
+#: The task's own parameters (not a field of the scenario or of PoPcParams).
+_TASK_ONLY = ("robot", "speed", "tuned_v_mps", "tuned_omega_per_s", "tuned_sigma_on")
+_TASK_PARAMS: tuple[str, ...] = (*_SCENARIO_PARAMS, *_POPC_PARAMS, *_TASK_ONLY)
 
 #: Controller names the sweep task accepts: the scenario's three plus ``damping_tuned``, the
 #: damping controller of eq. (12) with the ``tuned_*`` parameters (found by a search at the
 #: nominal condition, then used unchanged in every condition of a robustness sweep).
 TASK_CONTROLLERS: tuple[str, ...] = ("none", "damping", "damping_tuned", "popc")
 _TUNED_KEYS = ("tuned_v_mps", "tuned_omega_per_s", "tuned_sigma_on")
+_DAMPING_KEYS = ("damping_v_mps", "damping_omega_per_s", "damping_sigma_on")
 
 
 def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     """Sweep task (``bipedlab.sweep`` contract): one closed-loop landing trial.
 
-    Params (all optional but ``controller``): ``controller`` (none/damping/damping_tuned/popc),
-    ``ground_error_m`` (alias ``ground_height_error``) [m], ``leg_length_diff_m`` [m],
-    ``speed_factor`` [-] or ``speed`` [m/s] (seed 000: 0.053), ``fsr_noise_N`` [N],
-    ``control_period_s`` [s], ``steps`` [-] (default 8), ``noise`` (bool), ``damping_v_mps``,
-    ``damping_omega_per_s``, ``damping_sigma_on`` [-, of m g], ``servo_delay_s``, ``robot``
-    (only ``hansaram7``), ``walker_feedback`` (bool, default True), ``tuned_v_mps`` [m/s],
-    ``tuned_omega_per_s`` [1/s], ``tuned_sigma_on`` [-, of m g]: the damping parameters of
-    controller ``damping_tuned`` (all three needed by it, ignored by the other controllers, so
-    a grid can cross the four controllers with the tuned values in ``[fixed]``). The
-    sensor-noise seed is ``seed mod 2**31``.
+    One path from the sweep file to the tick: every parameter has one name, the name of the
+    field that owns it, and is checked once, by its owner.
+
+    Params (all optional):
+        any field of :class:`LandingScenario` but ``seed`` and ``popc``, under its own name and
+            with its default: ``controller`` (none/damping/popc, or ``damping_tuned``, below),
+            ``ground_error_m`` [m], ``leg_length_diff_m`` [m], ``n_steps`` [-] (default 12),
+            ``speed_factor`` [-], ``control_period_s`` [s], ``fsr_noise_N`` [N], ``noise``,
+            ``servo_delay_s`` [s], ``damping_v_mps`` [m/s], ``damping_omega_per_s`` [1/s],
+            ``damping_sigma_on`` [-, of m g], ``settle_s`` [s], ``analysis_start_s`` [s],
+            ``walker_feedback``;
+        any field of :class:`~bipedlab.control.PoPcParams` but ``dt``, under its own name:
+            ``dz_pc_max_m``, ``dz_pc_rate_max_m``, ``min_force_N``, ``stable_samples``,
+            ``settle_force_step_N``, ``max_contact_s``, ``recovery_K``, ``recovery_D``,
+            ``recovery_tol_m``, ``mass_kg``, ``g`` (defaults :meth:`PoPcParams.from_paper` at
+            the control period; used by controller ``popc``);
+        ``speed`` [m/s]: the walking speed instead of ``speed_factor`` (seed 000: 0.053);
+        ``robot``: only ``hansaram7``;
+        ``tuned_v_mps`` [m/s], ``tuned_omega_per_s`` [1/s], ``tuned_sigma_on`` [-, of m g]: the
+            damping parameters of controller ``damping_tuned`` (all three needed by it, ignored
+            by the other controllers, so a grid can cross the four controllers with the tuned
+            values in ``[fixed]``).
+
+    The sensor-noise seed is ``seed mod 2**31``.
 
     Returns:
         ``{"status": "ok" | "fell", "metrics": {...}, "message": ...}``.
+
+    Raises:
+        ParameterError: for an unknown name or a value its owner rejects.
     """
     unknown = sorted(set(params) - set(_TASK_PARAMS))
     if unknown:
         raise ParameterError("params", f"names among {', '.join(_TASK_PARAMS)}", unknown[0])
     if params.get("robot", "hansaram7") != "hansaram7":
         raise ParameterError("robot", "'hansaram7' (seed 000's robot)", params.get("robot"))
-    if "ground_error_m" in params and "ground_height_error" in params:
-        raise ParameterError(
-            "ground_height_error", "not together with ground_error_m", params["ground_height_error"]
-        )
-    controller = str(params.get("controller", "none"))
+    fields = {k: params[k] for k in _SCENARIO_PARAMS if k in params}
+    controller = fields.get("controller", "none")
     if controller not in TASK_CONTROLLERS:
         raise ParameterError("controller", f"one of {', '.join(TASK_CONTROLLERS)}", controller)
-    damping = {
-        k: params.get(k) for k in ("damping_v_mps", "damping_omega_per_s", "damping_sigma_on")
-    }
     if controller == "damping_tuned":
         missing = [k for k in _TUNED_KEYS if params.get(k) is None]
         if missing:
@@ -343,41 +346,27 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
                 "tuned_v_mps, tuned_omega_per_s and tuned_sigma_on)",
                 None,
             )
-        if any(params.get(k) is not None for k in damping):
+        if any(params.get(k) is not None for k in _DAMPING_KEYS):
             raise ParameterError(
                 "damping_v_mps",
                 "not given with controller 'damping_tuned' (it takes the tuned_* parameters)",
                 params.get("damping_v_mps"),
             )
-        damping = dict(zip(damping, (params[k] for k in _TUNED_KEYS), strict=True))
-        controller = "damping"
-    speed_factor = float(params.get("speed_factor", 1.0))
+        fields.update(zip(_DAMPING_KEYS, (params[k] for k in _TUNED_KEYS), strict=True))
+        fields["controller"] = "damping"
     if "speed" in params:
-        speed_factor = float(params["speed"]) / scaled_plan(1).speed
-    sc = LandingScenario(
-        controller=controller,
-        ground_error_m=float(params.get("ground_error_m", params.get("ground_height_error", 0.0))),
-        leg_length_diff_m=float(params.get("leg_length_diff_m", 0.0)),
-        n_steps=int(params.get("steps", 8)),
-        speed_factor=speed_factor,
-        control_period_s=float(params.get("control_period_s", 0.005)),
-        fsr_noise_N=float(params.get("fsr_noise_N", 0.3)),
-        noise=bool(params.get("noise", True)),
-        seed=int(seed) % (2**31),
-        servo_delay_s=float(params.get("servo_delay_s", 0.0)),
-        damping_v_mps=(
-            None if damping["damping_v_mps"] is None else float(damping["damping_v_mps"])
-        ),
-        damping_omega_per_s=(
-            None
-            if damping["damping_omega_per_s"] is None
-            else float(damping["damping_omega_per_s"])
-        ),
-        damping_sigma_on=(
-            None if damping["damping_sigma_on"] is None else float(damping["damping_sigma_on"])
-        ),
-        walker_feedback=bool(params.get("walker_feedback", True)),
-    )
+        if "speed_factor" in params:
+            raise ParameterError("speed", "not together with speed_factor", params["speed"])
+        fields["speed_factor"] = (
+            check_range("speed", params["speed"], 0.0, lo_open=True, unit="m/s")
+            / scaled_plan(1).speed
+        )
+    sc = LandingScenario(seed=int(seed) % (2**31), **fields)
+    popc = {k: params[k] for k in _POPC_PARAMS if k in params}
+    if popc:
+        sc = dataclasses.replace(
+            sc, popc=dataclasses.replace(PoPcParams.from_paper(sc.control_period_s), **popc)
+        )
     r = run_trial(sc)
     keep = (
         *METRIC_KEYS,
