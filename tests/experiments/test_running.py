@@ -189,6 +189,30 @@ def test_running_trial_seed_handling_and_errors():
     assert sim(c) != sim(b)
 
 
+def test_running_trial_reaches_every_controller_parameter():
+    """Stabiliser gains and flags and the RunningController keywords are sweep parameters under
+    their own names (issue 9): the closed loop's defaults given explicitly are the default run
+    (bit-equal metrics); a changed gain changes the run; bad values are rejected by the owner
+    naming the field."""
+    from bipedlab._errors import ParameterError
+    from bipedlab.experiments._running_trial import GAINS
+
+    def sim(r: dict) -> dict:
+        return {k: r["metrics"][k] for k in TASK_METRICS if k != "wall_time_s"}
+
+    short = {"speed": 0.25, "n_steps": 3, "noise_seed": 0}
+    explicit = dict(short, touchdown_event=True, design_relative_impact=True, **GAINS)
+    a = running_trial(short, 0)
+    assert sim(running_trial(explicit, 0)) == sim(a)
+    assert sim(running_trial(dict(short, posture_hz=1.0), 0)) != sim(a)
+    with pytest.raises(ParameterError, match="max_hold_s"):
+        running_trial(dict(short, max_hold_s=-1.0), 0)
+    with pytest.raises(ParameterError, match="lip_on"):
+        running_trial(dict(short, lip_on=1), 0)
+    with pytest.raises(ParameterError, match="lip_hz"):
+        running_trial(dict(short, closed_loop=False, lip_hz=1.0), 0)
+
+
 def test_speed_curve_smoke(tmp_path):
     """The speed sweep end to end on the sweep engine (2 speeds x 1 seed, 3 supports): rows are
     recorded, the table and the figure are written, and a second call resumes (runs nothing).

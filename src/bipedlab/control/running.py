@@ -13,6 +13,7 @@ from typing import Protocol
 
 import numpy as np
 
+from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.distribution import RunPhase, distribute_torque, foot_elevation
@@ -99,6 +100,16 @@ class RunningStabilizerParams:
         check_range("contact_force_N", self.contact_force_N, 0.0, lo_open=True, unit="N")
         for i, c in enumerate(self.body_com):
             check_range(f"body_com[{i}]", c, unit="m")
+        for name in (
+            "use_pattern_torque",
+            "posture_on",
+            "lip_on",
+            "foot_torque_on",
+            "impact_on",
+            "force_difference_on",
+        ):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(name, "True or False", getattr(self, name))
 
 
 @dataclass

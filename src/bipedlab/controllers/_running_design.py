@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from bipedlab._constants import GRAVITY as G
+from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
@@ -223,6 +224,8 @@ def make_stabilizer(
     """A :class:`RunningStabilizer` with :func:`stabilizer_params` (gains and ablation flags
     passed on); ``design_relative_impact`` puts a :class:`DesignRelativeAbsorber` in the
     landing slot."""
+    if not isinstance(design_relative_impact, bool):
+        raise ParameterError("design_relative_impact", "True or False", design_relative_impact)
     prm = stabilizer_params(
         robot,
         pattern,

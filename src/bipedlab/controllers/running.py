@@ -94,6 +94,14 @@ class RunningController:
         regen_max_offset_m: float = 0.05,
         regen_vertical: bool = False,
     ) -> None:
+        for name, flag in (
+            ("hold_in_flight", hold_in_flight),
+            ("touchdown_event", touchdown_event),
+            ("regenerate", regenerate),
+            ("regen_vertical", regen_vertical),
+        ):
+            if not isinstance(flag, bool):
+                raise ParameterError(name, "True or False", flag)
         self.hold_in_flight = hold_in_flight
         self.regenerate = regenerate
         self.regen_window = int(

@@ -6,6 +6,7 @@ Needs MuJoCo (through :mod:`bipedlab.sim`).
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,7 +17,7 @@ import numpy as np
 from bipedlab._constants import GRAVITY as G
 from bipedlab._errors import ParameterError
 from bipedlab.control.distribution import RunPhase
-from bipedlab.control.running import FootLandingController
+from bipedlab.control.running import FootLandingController, RunningStabilizerParams
 from bipedlab.controllers import (
     MOMENTUM_ITERATIONS,
     RunningController,
@@ -236,8 +237,35 @@ _PATTERN_FIELDS = tuple(
     if f.name not in _PATTERN_SKIP and f.name != "speed"
 )
 _REALISM_FIELDS = tuple(f.name for f in dataclasses.fields(RunningRealism) if f.name != "seed")
+#: stabiliser design keywords of :func:`~bipedlab.controllers.make_stabilizer` (gains, the
+#: design-relative absorber) and the ablation flags of ``RunningStabilizerParams``, under their
+#: own names (closed loop only; defaults :func:`closed_loop_settings`)
+_STABILIZER_FIELDS: tuple[str, ...] = (
+    "lip_hz",
+    "posture_hz",
+    "lip_rate_filter_s",
+    "design_relative_impact",
+    *(
+        f.name
+        for f in dataclasses.fields(RunningStabilizerParams)
+        if f.name.endswith("_on") or f.name == "use_pattern_torque"
+    ),
+)
+#: keywords of :class:`~bipedlab.controllers.RunningController`, under their own names
+#: (defaults :func:`closed_loop_settings` closed loop, the controller's own open loop)
+_CONTROLLER_FIELDS: tuple[str, ...] = tuple(
+    n
+    for n, p in inspect.signature(RunningController).parameters.items()
+    if p.kind is inspect.Parameter.KEYWORD_ONLY
+)
 #: every parameter name :func:`running_trial` accepts
-TASK_PARAMS: tuple[str, ...] = (*_TASK_ONLY, *_PATTERN_FIELDS, *_REALISM_FIELDS)
+TASK_PARAMS: tuple[str, ...] = (
+    *_TASK_ONLY,
+    *_PATTERN_FIELDS,
+    *_REALISM_FIELDS,
+    *_STABILIZER_FIELDS,
+    *_CONTROLLER_FIELDS,
+)
 #: metrics a sweep row carries (all of :func:`run_trial`'s scalars)
 TASK_METRICS: tuple[str, ...] = (
     "fell",
@@ -282,6 +310,15 @@ def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
         any field of :class:`~bipedlab.experiments._running_realism.RunningRealism` but
             ``seed`` (``noise_seed`` above), e.g. ``friction``, ``servo_delay_s``; defaults as
             the experiment's.
+        the stabiliser's design (closed loop): ``lip_hz``, ``posture_hz`` [Hz],
+            ``lip_rate_filter_s`` [s], ``design_relative_impact`` and the ablation flags
+            ``posture_on``, ``lip_on``, ``foot_torque_on``, ``impact_on``,
+            ``force_difference_on``, ``use_pattern_torque`` (defaults
+            :func:`closed_loop_settings`);
+        any keyword of :class:`~bipedlab.controllers.RunningController`, e.g.
+            ``touchdown_event``, ``max_hold_s`` [s], ``leg_stiffness`` [N/m], ``lead_s`` [s],
+            ``regenerate`` (defaults :func:`closed_loop_settings` in closed loop, the
+            controller's own in open loop). Each is checked by its owner.
 
     Returns:
         ``{"status": "ok" | "fell", "metrics": {...}, "message": ...}``; metrics are
@@ -314,11 +351,19 @@ def running_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     )
     robot = sim_robot(real)
     pat = build_pattern(pp, pattern_model(robot, real), momentum_iterations=int(momentum))
+    stab_kw = {k: params[k] for k in _STABILIZER_FIELDS if k in params}
+    ctrl_kw = {k: params[k] for k in _CONTROLLER_FIELDS if k in params}
     if closed:
         flags, ctrl = closed_loop_settings(robot, pat)
+        flags.update(stab_kw)
+        ctrl.update(ctrl_kw)
         r = run_trial(pp, real, flags=flags, pattern=pat, controller=ctrl)
     else:
-        r = run_trial(pp, real, closed_loop=False, pattern=pat)
+        if stab_kw:
+            raise ParameterError(
+                next(iter(stab_kw)), "only with closed_loop (a stabiliser setting)", True
+            )
+        r = run_trial(pp, real, closed_loop=False, pattern=pat, controller=ctrl_kw or None)
     m = {k: r.metrics[k] for k in TASK_METRICS}
     m["noise_seed"] = int(noise_seed)
     # the pattern's landings after a flight; a run that made them all and fell afterwards fell
