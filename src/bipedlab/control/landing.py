@@ -10,17 +10,16 @@ drives any of them without knowing which it has.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+import math
+from typing import NamedTuple, Protocol, runtime_checkable
 
 from bipedlab.control.contact import ContactPhase
 
 __all__ = ["LandingController", "LandingOutput"]
 
 
-@dataclass(frozen=True)
-class LandingOutput:
-    """What one landing-controller tick gives.
+class LandingOutput(NamedTuple):
+    """What one landing-controller tick gives (an immutable named tuple: cheap per tick).
 
     Fields:
         z1_next: modified desired foot height z1(k+1) [m].
@@ -31,8 +30,8 @@ class LandingOutput:
     """
 
     z1_next: float
-    energy: float = float("nan")
-    dz_pc: float = float("nan")
+    energy: float = math.nan
+    dz_pc: float = math.nan
 
 
 @runtime_checkable

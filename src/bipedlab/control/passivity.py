@@ -31,6 +31,7 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from bipedlab._constants import GRAVITY as G
 from bipedlab._params import check_int, check_range
@@ -213,9 +214,9 @@ class PoPcParams:
         )
 
 
-@dataclass(frozen=True)
-class PoPcStep:
-    """What one PO/PC tick computed (for logging and figures).
+class PoPcStep(NamedTuple):
+    """What one PO/PC tick computed (for logging and figures; an immutable named tuple, cheap
+    per tick).
 
     Fields:
         z1_next: modified desired foot height z1(k+1) [m].
