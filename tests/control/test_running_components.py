@@ -21,7 +21,7 @@ from bipedlab.control import (
     RunningStabilizer,
     RunningStabilizerParams,
     RunPhase,
-    SoleGeometry,
+    SoleLimits,
     TwoDofParams,
     body_pose,
     check_contact_limits,
@@ -134,7 +134,7 @@ def test_foot_elevation_eq_34_35():
 
 
 def test_contact_limits_eq_6_7():
-    sole = SoleGeometry.rectangle(0.17, 0.10, mu=0.5, mu_z=0.02)
+    sole = SoleLimits.rectangle(0.17, 0.10, mu=0.5, mu_z=0.02)
     f = np.array([0.0, 0.0, 300.0])
     assert check_contact_limits(f, [0.0, 0.0, 0.0], sole).ok
     r = check_contact_limits(f, [0.0, -0.09 * 300.0, 0.0], sole)  # ZMP x = 9 cm > 8.5 cm
@@ -167,7 +167,7 @@ def _stabilizer(**flags):
         foot_torque=TwoDofParams.foot_torque(800.0, dt),
         force_difference=TwoDofParams.force_distribution(2e5, dt),
         impact=ImpactAbsorberParams.from_paper(dt),
-        sole=SoleGeometry.rectangle(0.17, 0.10),
+        sole=SoleLimits.rectangle(0.17, 0.10),
         **flags,
     )
     return p

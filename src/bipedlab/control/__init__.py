@@ -34,7 +34,7 @@ from bipedlab.control.foot_torque import FootTorqueControl
 from bipedlab.control.force_difference import VerticalForceDifferenceControl
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
 from bipedlab.control.landing import LandingController, LandingOutput
-from bipedlab.control.limits import ContactLimitReport, SoleGeometry, check_contact_limits
+from bipedlab.control.limits import ContactLimitReport, SoleLimits, check_contact_limits
 from bipedlab.control.lip import LIPParams, LIPStabilizer
 from bipedlab.control.passivity import (
     LandingMode,
@@ -89,7 +89,7 @@ __all__ = [
     "RunningStabilizer",
     "RunningStabilizerParams",
     "SmoothSwitch",
-    "SoleGeometry",
+    "SoleLimits",
     "TwoDofParams",
     "TwoDofTorqueController",
     "VerticalForceDifferenceControl",

@@ -19,12 +19,14 @@ from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab._typing import FloatArray
 
-__all__ = ["ContactLimitReport", "SoleGeometry", "check_contact_limits"]
+__all__ = ["ContactLimitReport", "SoleLimits", "check_contact_limits"]
 
 
 @dataclass(frozen=True)
-class SoleGeometry:
-    """Sole rectangle relative to the point the wrench is given about, and friction.
+class SoleLimits:
+    """Sole rectangle relative to the point the wrench is given about, and friction: the
+    contact limits of eqs. (6)-(7) (the robot's physical sole is
+    :class:`bipedlab.robots.SoleGeometry`; :meth:`rectangle` builds these limits from it).
 
     Fields:
         x_toe: toe edge [m], > 0.
@@ -54,7 +56,7 @@ class SoleGeometry:
         check_range("min_force_N", self.min_force_N, 0.0, lo_open=True, unit="N")
 
     @classmethod
-    def rectangle(cls, length_m: float, width_m: float, **kw: float) -> SoleGeometry:
+    def rectangle(cls, length_m: float, width_m: float, **kw: float) -> SoleLimits:
         """A sole centred on the wrench point (e.g. HRP-2LR toe-heel 0.17 m, seed 001 Table I)."""
         ln = check_range("length_m", length_m, 0.0, lo_open=True, unit="m")
         wd = check_range("width_m", width_m, 0.0, lo_open=True, unit="m")
@@ -82,7 +84,7 @@ class ContactLimitReport:
         return not self.violated
 
 
-def check_contact_limits(f: FloatArray, tau: FloatArray, sole: SoleGeometry) -> ContactLimitReport:
+def check_contact_limits(f: FloatArray, tau: FloatArray, sole: SoleLimits) -> ContactLimitReport:
     """Check eqs. (6)-(7) for one foot wrench (f [N], tau [N m], each length 3)."""
     ff = np.asarray(f, float).reshape(-1)
     tt = np.asarray(tau, float).reshape(-1)

@@ -20,7 +20,7 @@ from bipedlab.control.distribution import RunPhase, distribute_torque, foot_elev
 from bipedlab.control.foot_torque import FootTorqueControl
 from bipedlab.control.force_difference import VerticalForceDifferenceControl
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
-from bipedlab.control.limits import ContactLimitReport, SoleGeometry, check_contact_limits
+from bipedlab.control.limits import ContactLimitReport, SoleLimits, check_contact_limits
 from bipedlab.control.lip import LIPParams, LIPStabilizer
 from bipedlab.control.passivity import PassivityObserverController, PoPcParams
 from bipedlab.control.posture import BodyPostureController, BodyPostureParams, body_pose
@@ -74,7 +74,7 @@ class RunningStabilizerParams:
         foot_torque: :class:`TwoDofParams` of the foot torque loops (plant -k_e).
         force_difference: :class:`TwoDofParams` of eq. (33) (plant +k_z).
         impact: :class:`ImpactAbsorberParams`.
-        sole: :class:`SoleGeometry` for eqs. (6)-(7).
+        sole: :class:`SoleLimits` for eqs. (6)-(7).
         body_com: body CoM c in the base frame [m], 3-vector.
         contact_force_N: measured f_z from which a foot's loops are closed [N], > 0.
         use_pattern_torque: add the pattern's tau_i^d (x, y) to the references.
@@ -86,7 +86,7 @@ class RunningStabilizerParams:
     foot_torque: TwoDofParams
     force_difference: TwoDofParams
     impact: ImpactAbsorberParams
-    sole: SoleGeometry
+    sole: SoleLimits
     body_com: tuple[float, float, float] = (0.0, 0.0, 0.0)
     contact_force_N: float = 20.0
     use_pattern_torque: bool = True

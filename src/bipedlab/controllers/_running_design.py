@@ -17,7 +17,7 @@ from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
-from bipedlab.control.limits import SoleGeometry as LimitSole
+from bipedlab.control.limits import SoleLimits
 from bipedlab.control.lip import LIPParams
 from bipedlab.control.posture import BodyPostureParams
 from bipedlab.control.running import (
@@ -146,7 +146,7 @@ def stabilizer_params(
         impact=dataclasses.replace(
             ImpactAbsorberParams.scaled_to_weight(mass, dt=dt), max_offset_m=0.04
         ),
-        sole=LimitSole.rectangle(robot.sole.length, robot.sole.width, mu=robot.friction),
+        sole=SoleLimits.rectangle(robot.sole.length, robot.sole.width, mu=robot.friction),
         body_com=_vec3(c0),
         contact_force_N=CONTACT_FRACTION * mass * G,
         **flags,
