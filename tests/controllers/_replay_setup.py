@@ -12,19 +12,36 @@ import sys
 
 import numpy as np
 
-from bipedlab.controllers import Controller, LandingWalker, Observation, WalkingController
+from bipedlab.controllers import (
+    Controller,
+    LandingWalker,
+    Observation,
+    RunningController,
+    WalkingController,
+    build_pattern,
+    make_stabilizer,
+)
+from bipedlab.experiments._running_realism import RunningRealism, pattern_model, sim_robot
+from bipedlab.experiments._running_trial import closed_loop_settings
 from bipedlab.patterns import FootstepPlan, SwingProfile, preview_pattern
+from bipedlab.patterns.running import RunningPatternParams
 from bipedlab.robots import get_robot, pattern_com_height
 
 ROBOT = "hansaram7"
 N_STEPS = 2
+#: running: supports of seed 001's pattern on the experiment's simulated HRP-2LR
+N_SUPPORTS = 3
 OBS_FIELDS = ("q", "dq", "accel", "gyro", "foot_force", "foot_torque", "fsr", "ft_force")
 OBS_FIELDS += ("ft_torque",)
 
 
 def build(kind: str, *, mass_kg: float = 0.0, offsets: np.ndarray | None = None) -> Controller:
     """``kind`` ``"walking"``: the walking controller on seed 000's gait (N_STEPS steps);
-    ``"popc"``: the landing loop with PO/PC on the same walker, hidden offsets ``offsets``."""
+    ``"popc"``: the landing loop with PO/PC on the same walker, hidden offsets ``offsets``;
+    ``"running"``: ``bipedlab reproduce running``'s closed loop (seed 001's stabiliser with
+    the experiment's additions) on N_SUPPORTS supports."""
+    if kind == "running":
+        return running_controller()
     robot = get_robot(ROBOT)
     plan = FootstepPlan.from_seed000(n_steps=N_STEPS)
     pat = preview_pattern(
@@ -34,6 +51,15 @@ def build(kind: str, *, mass_kg: float = 0.0, offsets: np.ndarray | None = None)
     if kind == "walking":
         return walker
     return LandingWalker(walker, kind, offsets=offsets, mass_kg=mass_kg)
+
+
+def running_controller() -> RunningController:
+    real = RunningRealism()
+    robot = sim_robot(real)
+    pp = RunningPatternParams.from_seed001(n_steps=N_SUPPORTS)
+    pat = build_pattern(pp, pattern_model(robot, real))
+    flags, kw = closed_loop_settings(robot, pat)
+    return RunningController(robot, pat, make_stabilizer(robot, pat, **flags), **kw)
 
 
 def pattern_length(ctl: Controller) -> int:
@@ -85,7 +111,7 @@ def main(log_path: str, out_path: str) -> int:
     with np.load(log_path) as z:
         data = {k: z[k] for k in z.files}
     kind = str(data["kind"])
-    offsets = data["offsets"] if kind != "walking" else None
+    offsets = data["offsets"] if kind == "popc" else None
     ctl = build(kind, mass_kg=float(data["mass_kg"]), offsets=offsets)
     q, refs = replay(ctl, unpack_observations(data))
     np.savez(out_path, q=q, **{f"ref_{k}": v for k, v in refs.items()})

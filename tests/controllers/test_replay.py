@@ -1,5 +1,6 @@
 """The same controller object runs in the simulator and in a plain loop fed with recorded sensor
-data (issue 9): a closed loop in MuJoCo is logged (every tick's Observation and JointCommand),
+data (issue 9), for the walking controller, the seed 000 landing loop with PO/PC and the seed 001
+running stabiliser: a closed loop in MuJoCo is logged (every tick's Observation and JointCommand),
 then a fresh controller, built in a separate Python process that never imports MuJoCo or
 bipedlab.sim, replays the logged observations and must reproduce the logged commands.
 
@@ -40,6 +41,8 @@ def _record(kind: str, tmp_path: Path) -> tuple[Path, np.ndarray, dict[str, np.n
     from bipedlab.experiments._landing_scenario import ground_error_offsets
     from bipedlab.sim import SimOptions, Simulator
 
+    if kind == "running":
+        return _record_running(tmp_path)
     sim = Simulator(rs.ROBOT, SimOptions(noise=True, seed=11))
     offsets = None
     walker = rs.build("walking")
@@ -64,7 +67,30 @@ def _record(kind: str, tmp_path: Path) -> tuple[Path, np.ndarray, dict[str, np.n
     return path, np.stack(qs), rs.stack_refs(refs)
 
 
-@pytest.mark.parametrize("kind", ["walking", "popc"])
+def _record_running(tmp_path: Path) -> tuple[Path, np.ndarray, dict[str, np.ndarray]]:
+    """The running closed loop (sensor noise and servo lag on, as the experiment) in MuJoCo."""
+    from bipedlab.experiments._running_trial import SETTLE_S
+    from bipedlab.sim import SimOptions, Simulator
+
+    ctl = rs.running_controller()
+    real = rs.RunningRealism()
+    sim = Simulator(ctl.robot, SimOptions(noise=True, seed=5, servo_delay_s=real.servo_delay_s))
+    pat = ctl.pattern
+    obs = sim.reset(ctl.initial_q(), settle_s=SETTLE_S, base_xy=tuple(pat.body_pos[0, :2]))
+    ctl.reset()
+    seen, qs = [], []
+    while ctl.k < len(pat):
+        seen.append(copy.deepcopy(obs))
+        cmd = ctl.step(obs)
+        qs.append(np.array(cmd.q, dtype=float))
+        obs = sim.step(cmd.q)
+        assert not sim.fell()
+    path = tmp_path / "running_log.npz"
+    np.savez(path, kind="running", mass_kg=sim.mass, **rs.pack_observations(seen))
+    return path, np.stack(qs), {}
+
+
+@pytest.mark.parametrize("kind", ["walking", "popc", "running"])
 def test_replay_without_mujoco_reproduces_the_logged_commands(kind: str, tmp_path: Path) -> None:
     log, q_logged, refs_logged = _record(kind, tmp_path)
     out = tmp_path / f"{kind}_replay.npz"
