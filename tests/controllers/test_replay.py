@@ -21,7 +21,7 @@ import _replay_setup as rs
 import numpy as np
 import pytest
 
-from bipedlab.controllers import WalkingController
+from bipedlab.controllers import Controller, WalkingController
 
 HERE = Path(__file__).resolve().parent
 
@@ -92,6 +92,8 @@ def _record_running(tmp_path: Path) -> tuple[Path, np.ndarray, dict[str, np.ndar
 
 @pytest.mark.parametrize("kind", ["walking", "popc", "running"])
 def test_replay_without_mujoco_reproduces_the_logged_commands(kind: str, tmp_path: Path) -> None:
+    # the controllers fulfil the Controller protocol (reset, initial_q, step)
+    assert isinstance(rs.build(kind, mass_kg=5.3, offsets=None), Controller)
     log, q_logged, refs_logged = _record(kind, tmp_path)
     out = tmp_path / f"{kind}_replay.npz"
     res = subprocess.run(
