@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from bipedlab.experiments._running_controller import RunningRealism  # noqa: E402
+from bipedlab.experiments._running_realism import RunningRealism  # noqa: E402
 from bipedlab.experiments._running_trial import TASK_METRICS, run_trial, running_trial  # noqa: E402
 from bipedlab.experiments.running import GAINS, run, speed_config, speed_curve  # noqa: E402
 from bipedlab.patterns.running import RunningPatternParams  # noqa: E402
@@ -99,7 +99,7 @@ def test_design_relative_absorber_matches_the_seed_at_the_weight():
     (the pattern's peak, above the seed's 410 N) leaves it inactive, 150 N above it lifts the
     feet at v_a."""
     from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
-    from bipedlab.experiments._running_controller import DesignRelativeAbsorber
+    from bipedlab.controllers import DesignRelativeAbsorber
 
     prm = ImpactAbsorberParams.from_paper(dt=0.005)
     w = 31.0 * 9.81
@@ -120,11 +120,7 @@ def test_design_relative_absorber_matches_the_seed_at_the_weight():
 def test_touchdown_event_holds_the_flight_until_contact():
     """The pattern clock holds at a flight's last sample while the landing foot measures no
     contact (at most max_hold_s), and jumps to the touchdown sample on early contact."""
-    from bipedlab.experiments._running_controller import (
-        CONTACT_FRACTION,
-        RunningController,
-        build_pattern,
-    )
+    from bipedlab.controllers import CONTACT_FRACTION, RunningController, build_pattern
     from bipedlab.robots import get_robot
 
     robot = get_robot("hrp2lr")
@@ -193,6 +189,30 @@ def test_running_trial_seed_handling_and_errors():
     assert sim(c) != sim(b)
 
 
+def test_running_trial_reaches_every_controller_parameter():
+    """Stabiliser gains and flags and the RunningController keywords are sweep parameters under
+    their own names (issue 9): the closed loop's defaults given explicitly are the default run
+    (bit-equal metrics); a changed gain changes the run; bad values are rejected by the owner
+    naming the field."""
+    from bipedlab._errors import ParameterError
+    from bipedlab.experiments._running_trial import GAINS
+
+    def sim(r: dict) -> dict:
+        return {k: r["metrics"][k] for k in TASK_METRICS if k != "wall_time_s"}
+
+    short = {"speed": 0.25, "n_steps": 3, "noise_seed": 0}
+    explicit = dict(short, touchdown_event=True, design_relative_impact=True, **GAINS)
+    a = running_trial(short, 0)
+    assert sim(running_trial(explicit, 0)) == sim(a)
+    assert sim(running_trial(dict(short, posture_hz=1.0), 0)) != sim(a)
+    with pytest.raises(ParameterError, match="max_hold_s"):
+        running_trial(dict(short, max_hold_s=-1.0), 0)
+    with pytest.raises(ParameterError, match="lip_on"):
+        running_trial(dict(short, lip_on=1), 0)
+    with pytest.raises(ParameterError, match="lip_hz"):
+        running_trial(dict(short, closed_loop=False, lip_hz=1.0), 0)
+
+
 def test_speed_curve_smoke(tmp_path):
     """The speed sweep end to end on the sweep engine (2 speeds x 1 seed, 3 supports): rows are
     recorded, the table and the figure are written, and a second call resumes (runs nothing).
@@ -213,11 +233,8 @@ def test_online_regeneration_closed_loop_smoke():
     paper) in the closed loop, 8 supports, noise seed 0: it re-plans at every touchdown after
     a flight (the pattern has 7), shifts the design by at most its 5 cm clip, and the robot
     does not fall (seen: no fall also over 24 supports for noise seeds 0-2)."""
-    from bipedlab.experiments._running_controller import (
-        build_pattern,
-        pattern_model,
-        sim_robot,
-    )
+    from bipedlab.controllers import build_pattern
+    from bipedlab.experiments._running_realism import pattern_model, sim_robot
     from bipedlab.experiments._running_trial import closed_loop_settings
 
     pp = RunningPatternParams.from_seed001(n_steps=8)

@@ -31,8 +31,12 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
+from bipedlab._constants import GRAVITY as G
 from bipedlab._params import check_int, check_range
+from bipedlab.control.contact import ContactPhase
+from bipedlab.control.landing import LandingOutput
 
 __all__ = [
     "LandingMode",
@@ -42,8 +46,6 @@ __all__ = [
     "recovery_gains",
     "stable_boundary",
 ]
-
-G = 9.81  # gravitational acceleration used by the constructors [m/s^2]
 
 
 class LandingMode(enum.Enum):
@@ -212,9 +214,9 @@ class PoPcParams:
         )
 
 
-@dataclass(frozen=True)
-class PoPcStep:
-    """What one PO/PC tick computed (for logging and figures).
+class PoPcStep(NamedTuple):
+    """What one PO/PC tick computed (for logging and figures; an immutable named tuple, cheap
+    per tick).
 
     Fields:
         z1_next: modified desired foot height z1(k+1) [m].
@@ -340,7 +342,7 @@ class PassivityObserverController:
                 self._w = 0.0  # PO reset (seed 000 section IV-C)
                 self._offset = new_offset  # the return of eq. (11) starts at rest
         else:
-            wo = self._w + (f * dz2 if self.mode is LandingMode.CONTACT else 0.0)
+            wo = self._w  # no prediction outside the contact phase
             new_offset = self._recover(f if total_force_N is None else total_force_N)
             dz_pc = new_offset
             z1n = z2n + new_offset
@@ -349,6 +351,14 @@ class PassivityObserverController:
         self._z1_prev, self._z1 = z1, z1n
         self.last = PoPcStep(z1n, dz_pc, raw, self._w, wo, self.mode)
         return z1n
+
+    def land(self, force_N: float, z_plan_next_m: float, *, phase: ContactPhase) -> LandingOutput:
+        """:class:`~bipedlab.control.LandingController` tick: :meth:`step` with the foot in
+        contact in the contact and support phases; gives W(k) and the PC offset."""
+        z1n = self.step(force_N, z_plan_next_m, in_contact=phase is not ContactPhase.SWING)
+        last = self.last
+        assert last is not None  # set by step()
+        return LandingOutput(z1n, self._w, last.dz_pc)
 
     def _recover(self, total_force_N: float) -> float:
         """Offset e(k+1) by eq. (11) (or (10) with its force term), reference offset 0."""
