@@ -1,9 +1,17 @@
-"""Kinematics of 6-DOF biped legs: geometry, analytic IK/FK, Jacobians, rotations.
+"""Kinematics of 6-DOF biped legs: geometry, analytic IK/FK, Jacobians, rotations, and a
+general serial-chain leg with a numerical (damped least-squares) IK.
 
 Never imports MuJoCo. Conventions (frames, joint order and signs) are in
 ``docs/kinematics_patterns.md``.
 """
 
+from bipedlab.kinematics._chain import (
+    ChainJoint,
+    LegChain,
+    chain_fk,
+    chain_frames,
+    chain_jacobian,
+)
 from bipedlab.kinematics._errors import ReachabilityError
 from bipedlab.kinematics._geometry import (
     LEG_JOINTS,
@@ -22,6 +30,13 @@ from bipedlab.kinematics._leg import (
     leg_ik,
     leg_jacobian,
 )
+from bipedlab.kinematics._numerical_ik import (
+    ChainIK,
+    IKStatus,
+    NumericalIKParams,
+    NumericalIKResult,
+    chain_ik,
+)
 from bipedlab.kinematics._rotations import (
     matrix_to_rpy,
     rot_x,
@@ -34,8 +49,18 @@ from bipedlab.kinematics._rotations import (
 __all__ = [
     "LEG_JOINTS",
     "LEG_ORDER",
+    "ChainIK",
+    "ChainJoint",
+    "IKStatus",
+    "LegChain",
     "LegGeometry",
+    "NumericalIKParams",
+    "NumericalIKResult",
     "ReachabilityError",
+    "chain_fk",
+    "chain_frames",
+    "chain_ik",
+    "chain_jacobian",
     "feet_fk",
     "feet_ik",
     "hip_position",

@@ -1,0 +1,254 @@
+"""Numerical, joint-limit-aware inverse kinematics of a :class:`LegChain` (damped least squares).
+
+The solver is Levenberg-Marquardt with the damping of Sugihara (2011, "Solvability-unconcerned
+inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5)): each iteration solves
+
+    (J^T W J + (E + mu) I) dq = J^T W e,       E = 1/2 e^T W e,
+
+with ``e = [p_target - p; log(R_target R^T)]`` (base frame) and ``W = diag(1/L^2 I3, I3)``, ``L``
+the chain's reach (so position and orientation errors weigh alike: 1 rad ~ one leg length). The
+``E`` term damps far from the target and near singularities and vanishes at the solution
+(quadratic convergence); ``mu`` (from ``damping``) is raised tenfold after a step that does not
+lower ``E`` and lowered back after one that does, so each accepted step lowers the error.
+Joint limits: the step is box constrained (a joint at a limit that the step would push further
+out is held there, and the step is solved again for the others), then clipped into the limits,
+so every iterate, the answer included, is within limits. The answer is the best iterate.
+
+Compiled with numba on the first solve (the core is in ``_numerical_ik_core``; cached on disk).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bipedlab._errors import ParameterError
+from bipedlab._params import check_int, check_range
+from bipedlab.kinematics._chain import LegChain
+from bipedlab.kinematics._leg import _as_rot, _as_vec3
+
+
+class IKStatus(enum.StrEnum):
+    """Outcome of a numerical IK solve.
+
+    ``CONVERGED``: both residuals within tolerance. ``ITERATION_BUDGET``: the iteration budget was
+    spent while the error was still decreasing. ``UNREACHABLE``: the error stopped decreasing
+    above tolerance (a stationary point of the error that is not the target, or no step that
+    lowers it): the target is out of reach within the joint limits, or the start was a singular
+    pose that the gradient cannot leave (e.g. a straight knee with the target straight above).
+    """
+
+    CONVERGED = "converged"
+    ITERATION_BUDGET = "iteration_budget"
+    UNREACHABLE = "unreachable"
+
+
+_STATUS = (IKStatus.CONVERGED, IKStatus.ITERATION_BUDGET, IKStatus.UNREACHABLE)
+
+
+@dataclass(frozen=True)
+class NumericalIKParams:
+    """Options of the numerical leg IK.
+
+    Attributes:
+        tol_position: sole position tolerance [m], in [1e-12, 1e-2].
+        tol_orientation: foot orientation tolerance (angle of the rotation error) [rad], in
+            [1e-12, 0.1].
+        max_iterations: iteration budget (each iteration is one linear solve and one forward
+            kinematics), an integer in [1, 10000].
+        damping: the LM bias ``mu`` added to ``E`` in the damping [-] (dimensionless: errors are
+            scaled by the leg's reach), in [1e-12, 1].
+        max_step: largest change of one joint angle per iteration [rad], in (0, pi]; a larger
+            step is scaled down as a whole (keeps its direction).
+    """
+
+    tol_position: float = 1e-9
+    tol_orientation: float = 1e-9
+    max_iterations: int = 50
+    damping: float = 1e-6
+    max_step: float = 0.5
+
+    def __post_init__(self) -> None:
+        check_range("tol_position", self.tol_position, 1e-12, 1e-2, unit="m")
+        check_range("tol_orientation", self.tol_orientation, 1e-12, 0.1, unit="rad")
+        check_int("max_iterations", self.max_iterations, 1, 10000)
+        check_range("damping", self.damping, 1e-12, 1.0)
+        check_range("max_step", self.max_step, 0.0, np.pi, lo_open=True, unit="rad")
+
+
+@dataclass(frozen=True, eq=False)
+class NumericalIKResult:
+    """Answer of a numerical IK solve (a non-convergence is a status, not an exception).
+
+    Attributes:
+        q: best joint angles found (n) [rad], always within the chain's limits.
+        status: :class:`IKStatus`.
+        residual_position: ``|p_target - p(q)|`` [m].
+        residual_orientation: angle of ``R_target R(q)^T`` [rad].
+        iterations: iterations used (0 when the start was already within tolerance).
+    """
+
+    q: np.ndarray
+    status: IKStatus
+    residual_position: float
+    residual_orientation: float
+    iterations: int
+
+    @property
+    def converged(self) -> bool:
+        """Whether the status is ``CONVERGED``."""
+        return self.status is IKStatus.CONVERGED
+
+
+_CORE: Any = None
+
+
+def _core() -> Any:
+    global _CORE  # noqa: PLW0603 - the compiled core is loaded once, on first use
+    if _CORE is None:
+        from bipedlab.kinematics import _numerical_ik_core
+
+        _CORE = _numerical_ik_core
+    return _CORE
+
+
+def chain_ik(
+    chain: LegChain,
+    p_target: Any,
+    R_target: Any,
+    q_init: Any = None,
+    *,
+    params: NumericalIKParams | None = None,
+) -> NumericalIKResult:
+    """Numerical inverse kinematics of a leg chain to a sole pose.
+
+    Args:
+        chain: The leg chain.
+        p_target: Sole position in the base frame [m], (3,).
+        R_target: Foot orientation in the base frame, (3, 3).
+        q_init: Start (n) [rad], clipped into the limits; default the midpoint of the limits.
+            Warm start it from the previous tick's answer (see :class:`ChainIK`).
+        params: Solver options; default :class:`NumericalIKParams()`.
+
+    Returns:
+        The :class:`NumericalIKResult`.
+
+    Raises:
+        ParameterError: If an input is malformed (not if the target is out of reach).
+    """
+    prm = NumericalIKParams() if params is None else params
+    if not isinstance(prm, NumericalIKParams):
+        raise ParameterError("params", "a NumericalIKParams", params)
+    p = _as_vec3(p_target, "p_target")
+    R = _as_rot(R_target, "R_target")
+    if q_init is None:
+        q0 = 0.5 * (chain.lo + chain.hi)
+    else:
+        q0 = np.asarray(q_init, dtype=float)
+        if q0.shape != (chain.n,) or not np.all(np.isfinite(q0)):
+            raise ParameterError("q_init", f"{chain.n} finite joint angles [rad]", q_init)
+    return _solve(chain, p, R, q0, prm)
+
+
+def _solve(
+    chain: LegChain, p: np.ndarray, R: np.ndarray, q0: np.ndarray, prm: NumericalIKParams
+) -> NumericalIKResult:
+    q_out = np.empty(chain.n)
+    info = np.empty(4)
+    _core().solve(
+        chain.axes,
+        chain.pos,
+        chain.rot,
+        chain.anchor,
+        chain.sign,
+        chain.lo,
+        chain.hi,
+        chain.sole_p,
+        chain.sole_rot,
+        p,
+        R,
+        np.ascontiguousarray(q0, dtype=float),
+        chain.reach,
+        prm.tol_position,
+        prm.tol_orientation,
+        prm.max_iterations,
+        prm.damping,
+        prm.max_step,
+        q_out,
+        info,
+    )
+    return NumericalIKResult(
+        q=q_out,
+        status=_STATUS[int(info[0])],
+        residual_position=float(info[2]),
+        residual_orientation=float(info[3]),
+        iterations=int(info[1]),
+    )
+
+
+class ChainIK:
+    """Per-tick numerical IK of one leg, warm started from its previous answer.
+
+    A plain object (``reset()``, then ``solve(p, R)`` each tick), no simulator import.
+
+    Args:
+        chain: The leg chain.
+        params: Solver options; default :class:`NumericalIKParams()`.
+        q_init: Start of the first solve (n) [rad] (e.g. the standing pose); default the
+            midpoint of the limits.
+    """
+
+    def __init__(
+        self,
+        chain: LegChain,
+        *,
+        params: NumericalIKParams | None = None,
+        q_init: Any = None,
+    ) -> None:
+        self.chain = chain
+        self.params = NumericalIKParams() if params is None else params
+        if not isinstance(self.params, NumericalIKParams):
+            raise ParameterError("params", "a NumericalIKParams", params)
+        self._q_init = None if q_init is None else chain.clip(q_init)
+        self.reset()
+
+    def reset(self, q_init: Any = None) -> None:
+        """Forget the previous answer; the next solve starts from ``q_init`` (default: the
+        constructor's, else the midpoint of the limits) [rad]."""
+        if q_init is not None:
+            self._q = self.chain.clip(q_init)
+        elif self._q_init is not None:
+            self._q = self._q_init.copy()
+        else:
+            self._q = 0.5 * (self.chain.lo + self.chain.hi)
+        self.last: NumericalIKResult | None = None
+
+    @property
+    def q(self) -> np.ndarray:
+        """The warm start of the next solve: the previous answer [rad] (a copy)."""
+        return self._q.copy()
+
+    def solve(self, p_target: Any, R_target: Any) -> NumericalIKResult:
+        """Solve for a sole pose in the base frame, from the previous answer.
+
+        Args:
+            p_target: Sole position [m], (3,).
+            R_target: Foot orientation, (3, 3).
+
+        Returns:
+            The :class:`NumericalIKResult`; its ``q`` (best effort if not converged) is the next
+            warm start.
+        """
+        res = _solve(
+            self.chain,
+            _as_vec3(p_target, "p_target"),
+            _as_rot(R_target, "R_target"),
+            self._q,
+            self.params,
+        )
+        self._q = res.q.copy()
+        self.last = res
+        return res
