@@ -63,6 +63,10 @@ class NumericalIKParams:
             scaled by the leg's reach), in [1e-12, 1].
         max_step: largest change of one joint angle per iteration [rad], in (0, pi]; a larger
             step is scaled down as a whole (keeps its direction).
+        restart: bool, default False; when a solve ends ``UNREACHABLE`` (a local minimum, e.g.
+            on the joint limits), solve once more from the midpoint of the limits with the
+            iterations left and keep the better answer. For cold solves; leave it off when
+            tracking (a restart may jump to another branch of the IK between two ticks).
     """
 
     tol_position: float = 1e-9
@@ -70,6 +74,7 @@ class NumericalIKParams:
     max_iterations: int = 50
     damping: float = 1e-6
     max_step: float = 0.5
+    restart: bool = False
 
     def __post_init__(self) -> None:
         check_range("tol_position", self.tol_position, 1e-12, 1e-2, unit="m")
@@ -77,6 +82,8 @@ class NumericalIKParams:
         check_int("max_iterations", self.max_iterations, 1, 10000)
         check_range("damping", self.damping, 1e-12, 1.0)
         check_range("max_step", self.max_step, 0.0, np.pi, lo_open=True, unit="rad")
+        if not isinstance(self.restart, bool):
+            raise ParameterError("restart", "True or False", self.restart)
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,6 +163,36 @@ def chain_ik(
 def _solve(
     chain: LegChain, p: np.ndarray, R: np.ndarray, q0: np.ndarray, prm: NumericalIKParams
 ) -> NumericalIKResult:
+    res = _run(chain, p, R, q0, prm.max_iterations, prm)
+    left = prm.max_iterations - res.iterations
+    if res.status is IKStatus.UNREACHABLE and prm.restart and left > 0:
+        mid = 0.5 * (chain.lo + chain.hi)
+        if not np.array_equal(np.clip(q0, chain.lo, chain.hi), mid):
+            again = _run(chain, p, R, mid, left, prm)
+            better = _weighted(chain, again) < _weighted(chain, res)
+            best = again if better else res
+            return NumericalIKResult(
+                q=best.q,
+                status=best.status,
+                residual_position=best.residual_position,
+                residual_orientation=best.residual_orientation,
+                iterations=res.iterations + again.iterations,
+            )
+    return res
+
+
+def _weighted(chain: LegChain, res: NumericalIKResult) -> float:
+    return (res.residual_position / chain.reach) ** 2 + res.residual_orientation**2
+
+
+def _run(
+    chain: LegChain,
+    p: np.ndarray,
+    R: np.ndarray,
+    q0: np.ndarray,
+    budget: int,
+    prm: NumericalIKParams,
+) -> NumericalIKResult:
     q_out = np.empty(chain.n)
     info = np.empty(4)
     _core().solve(
@@ -174,7 +211,7 @@ def _solve(
         chain.reach,
         prm.tol_position,
         prm.tol_orientation,
-        prm.max_iterations,
+        budget,
         prm.damping,
         prm.max_step,
         q_out,

@@ -24,7 +24,7 @@ UNREACHABLE = 2
 _MU_MAX = 1e10
 #: Relative size of the projected gradient (``|J^T W e| <= _GRAD_TOL |W e|``) below which the
 #: error has a stationary point that is not the target: a local minimum out of reach.
-_GRAD_TOL = 1e-10
+_GRAD_TOL = 1e-6
 
 
 @_jit
@@ -206,6 +206,7 @@ def solve(  # noqa: PLR0913, PLR0912, PLR0915
     er = math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2)
     E = 0.5 * ((ep / scale) ** 2 + er * er)
     mu = mu0
+    nu = 2.0
     it = 0
     status = ITERATION_BUDGET
     while True:
@@ -265,6 +266,16 @@ def solve(  # noqa: PLR0913, PLR0912, PLR0915
         epn = math.sqrt(en[0] ** 2 + en[1] ** 2 + en[2] ** 2)
         ern = math.sqrt(en[3] ** 2 + en[4] ** 2 + en[5] ** 2)
         En = 0.5 * ((epn / scale) ** 2 + ern * ern)
+        # Gain ratio: actual decrease over the decrease the linear model predicts for the
+        # step taken (after scaling and clipping).
+        pred = 0.0
+        for k in range(6):
+            v = e[k]
+            for i in range(n):
+                v -= J[k, i] * (qn[i] - q[i])
+            pred += (w[k] * v) ** 2
+        pred = E - 0.5 * pred
+        rho = (E - En) / pred if pred > 0.0 else -1.0
         if En < E:
             q[:] = qn
             J[:, :] = Jn
@@ -272,9 +283,14 @@ def solve(  # noqa: PLR0913, PLR0912, PLR0915
             R[:, :] = Rn
             e[:] = en
             ep, er, E = epn, ern, En
-            mu = max(mu * 0.1, mu0)
+            # Nielsen's update (Madsen, Nielsen and Tingleff 2004, "Methods for non-linear least
+            # squares problems", eq. 2.21); rho > 0 here unless the model predicted an increase.
+            r = min(max(rho, 0.0), 1.0)
+            mu = max(mu * max(1.0 / 3.0, 1.0 - (2.0 * r - 1.0) ** 3), mu0)
+            nu = 2.0
         else:
-            mu *= 10.0
+            mu *= nu
+            nu *= 2.0
             if mu > _MU_MAX:
                 status = UNREACHABLE
                 break
