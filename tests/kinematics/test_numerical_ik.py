@@ -381,3 +381,11 @@ def test_chain_ik_checks_its_input() -> None:
         chain_ik(chain, np.zeros(3), 2 * np.eye(3))
     with pytest.raises(ParameterError, match="q_init"):
         chain_ik(chain, np.zeros(3), np.eye(3), np.zeros(5))
+    # float arrays go to the compiled core unchecked by Python: the core checks them
+    ik = ChainIK(chain)
+    with pytest.raises(ParameterError, match="p_target"):
+        ik.solve(np.array([np.nan, 0.0, 0.0]), np.eye(3))
+    with pytest.raises(ParameterError, match="R_target"):
+        ik.solve(np.zeros(3), -np.eye(3))
+    with pytest.raises(ParameterError, match="R_target"):
+        ik.solve(np.zeros(3), rpy_to_matrix(0.1, 0.2, 0.3) + 1e-3)

@@ -198,6 +198,21 @@ class LegChain:
             prev = arrays["anchor"][i]
         reach += float(np.linalg.norm(arrays["sole_p"] - prev))
         object.__setattr__(self, "reach", max(reach, 1e-3))
+        # The same arrays packed for the compiled IK (see _numerical_ik_core.solve_packed).
+        n = len(joints)
+        vecs = np.zeros((n + 1, 12))
+        vecs[:n, 0:3] = arrays["axes"]
+        vecs[:n, 3:6] = arrays["pos"]
+        vecs[:n, 6:9] = arrays["anchor"]
+        vecs[:n, 9] = arrays["lo"]
+        vecs[:n, 10] = arrays["hi"]
+        vecs[:n, 11] = arrays["sign"]
+        vecs[n, 3:6] = arrays["sole_p"]
+        vecs[n, 9] = self.reach
+        rots = np.concatenate([arrays["rot"], arrays["sole_rot"][None]])
+        vecs.setflags(write=False)
+        rots.setflags(write=False)
+        object.__setattr__(self, "_packed", (vecs, rots))
 
     @property
     def n(self) -> int:

@@ -84,6 +84,9 @@ class NumericalIKParams:
         check_range("max_step", self.max_step, 0.0, np.pi, lo_open=True, unit="rad")
         if not isinstance(self.restart, bool):
             raise ParameterError("restart", "True or False", self.restart)
+        opts = np.array([self.tol_position, self.tol_orientation, self.damping, self.max_step])
+        opts.setflags(write=False)
+        object.__setattr__(self, "_opts", opts)
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,15 +152,15 @@ def chain_ik(
     prm = NumericalIKParams() if params is None else params
     if not isinstance(prm, NumericalIKParams):
         raise ParameterError("params", "a NumericalIKParams", params)
-    p = _as_vec3(p_target, "p_target")
-    R = _as_rot(R_target, "R_target")
+    p = _vec3(p_target, "p_target")
+    R = _rot(R_target, "R_target")
     if q_init is None:
         q0 = 0.5 * (chain.lo + chain.hi)
     else:
         q0 = np.asarray(q_init, dtype=float)
         if q0.shape != (chain.n,) or not np.all(np.isfinite(q0)):
             raise ParameterError("q_init", f"{chain.n} finite joint angles [rad]", q_init)
-    return _solve(chain, p, R, q0, prm)
+    return _solve(chain, p, R, np.ascontiguousarray(q0, dtype=float), prm)
 
 
 def _solve(
@@ -195,35 +198,37 @@ def _run(
 ) -> NumericalIKResult:
     q_out = np.empty(chain.n)
     info = np.empty(4)
-    _core().solve(
-        chain.axes,
-        chain.pos,
-        chain.rot,
-        chain.anchor,
-        chain.sign,
-        chain.lo,
-        chain.hi,
-        chain.sole_p,
-        chain.sole_rot,
-        p,
-        R,
-        np.ascontiguousarray(q0, dtype=float),
-        chain.reach,
-        prm.tol_position,
-        prm.tol_orientation,
-        budget,
-        prm.damping,
-        prm.max_step,
-        q_out,
-        info,
-    )
+    vecs, rots = chain._packed  # noqa: SLF001 - the chain's arrays packed for the core
+    _core().solve_packed(vecs, rots, p, R, q0, prm._opts, budget, q_out, info)  # noqa: SLF001
+    code = int(info[0])
+    if code < 0:
+        if code == -1:
+            raise ParameterError("p_target", "a finite 3-vector [m]", p)
+        if code == -2:
+            raise ParameterError("R_target", "a rotation matrix (R^T R = I, det R = +1)", R)
+        raise ParameterError("q_init", f"{chain.n} finite joint angles [rad]", q0)
     return NumericalIKResult(
         q=q_out,
-        status=_STATUS[int(info[0])],
+        status=_STATUS[code],
         residual_position=float(info[2]),
         residual_orientation=float(info[3]),
         iterations=int(info[1]),
     )
+
+
+def _vec3(p: Any, name: str) -> np.ndarray:
+    """``p`` as a float (3,) array; the compiled core checks that it is finite."""
+    if type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (3,):
+        return p
+    return _as_vec3(p, name)
+
+
+def _rot(R: Any, name: str) -> np.ndarray:
+    """``R`` as a C-contiguous float (3, 3) array; the compiled core checks that it is a
+    rotation."""
+    if type(R) is np.ndarray and R.dtype == np.float64 and R.shape == (3, 3):
+        return R if R.flags.c_contiguous else np.ascontiguousarray(R)
+    return _as_rot(R, name)
 
 
 class ChainIK:
@@ -281,8 +286,8 @@ class ChainIK:
         """
         res = _solve(
             self.chain,
-            _as_vec3(p_target, "p_target"),
-            _as_rot(R_target, "R_target"),
+            _vec3(p_target, "p_target"),
+            _rot(R_target, "R_target"),
             self._q,
             self.params,
         )

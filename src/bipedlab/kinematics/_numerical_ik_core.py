@@ -299,3 +299,67 @@ def solve(  # noqa: PLR0913, PLR0912, PLR0915
     info[1] = it
     info[2] = ep
     info[3] = er
+
+
+#: Status codes of inputs the compiled entry point refuses (``info[0]``).
+BAD_POSITION = -1
+BAD_ROTATION = -2
+BAD_START = -3
+
+
+@_jit
+def solve_packed(vecs, rots, p_t, R_t, q0, opts, budget, q_out, info):  # noqa: PLR0913
+    """:func:`solve` on a chain packed by ``LegChain`` (one call, few arguments: the dispatch of
+    a compiled function costs per argument) after checking the target and the start.
+
+    ``vecs`` (n + 1, 12): rows 0..n-1 ``[axis, pos, anchor, lo, hi, sign]``, row n ``[0, 0, 0,
+    sole_p, 0, 0, 0, reach, 0, 0]``; ``rots`` (n + 1, 3, 3): the bodies' rotations then the
+    sole's; ``opts``: ``[tol_position, tol_orientation, damping, max_step]``.
+    """
+    n = q0.shape[0]
+    for r in range(3):
+        if not math.isfinite(p_t[r]):
+            info[0] = BAD_POSITION
+            return
+    worst = 0.0
+    for r in range(3):
+        for c in range(3):
+            if not math.isfinite(R_t[r, c]):
+                info[0] = BAD_ROTATION
+                return
+            v = R_t[0, r] * R_t[0, c] + R_t[1, r] * R_t[1, c] + R_t[2, r] * R_t[2, c]
+            worst = max(worst, abs(v - (1.0 if r == c else 0.0)))
+    det = (
+        R_t[0, 0] * (R_t[1, 1] * R_t[2, 2] - R_t[1, 2] * R_t[2, 1])
+        - R_t[0, 1] * (R_t[1, 0] * R_t[2, 2] - R_t[1, 2] * R_t[2, 0])
+        + R_t[0, 2] * (R_t[1, 0] * R_t[2, 1] - R_t[1, 1] * R_t[2, 0])
+    )
+    if worst > 1e-6 or det < 0.0:
+        info[0] = BAD_ROTATION
+        return
+    for i in range(n):
+        if not math.isfinite(q0[i]):
+            info[0] = BAD_START
+            return
+    solve(
+        vecs[:n, 0:3],
+        vecs[:n, 3:6],
+        rots[:n],
+        vecs[:n, 6:9],
+        vecs[:n, 11],
+        vecs[:n, 9],
+        vecs[:n, 10],
+        vecs[n, 3:6],
+        rots[n],
+        p_t,
+        R_t,
+        q0,
+        vecs[n, 9],
+        opts[0],
+        opts[1],
+        budget,
+        opts[2],
+        opts[3],
+        q_out,
+        info,
+    )
