@@ -168,14 +168,16 @@ def test_compiled_fk_matches_reference() -> None:
     p = np.empty(3)
     R = np.empty((3, 3))
     for q in rng.uniform(OFF_LO, OFF_HI, size=(50, 6)):
+        # The arrays as the solver reads them: views of the chain packed for the core.
+        vecs, rots = chain._packed
         core.fk_jac(
-            chain.axes,
-            chain.pos,
-            chain.rot,
-            chain.anchor,
-            chain.sign,
-            chain.sole_p,
-            chain.sole_rot,
+            vecs[:6, 0:3],
+            vecs[:6, 3:6],
+            rots[:6],
+            vecs[:6, 6:9],
+            vecs[:6, 11],
+            vecs[6, 3:6],
+            rots[6],
             q,
             J,
             p,
