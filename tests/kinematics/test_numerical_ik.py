@@ -18,6 +18,7 @@ from bipedlab.kinematics import (
     LegGeometry,
     NumericalIKParams,
     chain_fk,
+    chain_frames,
     chain_ik,
     chain_jacobian,
     leg_fk,
@@ -48,12 +49,14 @@ def _rz_quat(angle: float) -> tuple[float, float, float, float]:
 def offset_leg() -> LegChain:
     """A left leg whose axes do not intersect, written as an MJCF loader would fill it.
 
-    Hip yaw 6 cm lateral, 2 cm below the base; hip roll 1.5 cm forward of and 3 cm below the
-    yaw axis (model axis -x, sign -1); hip pitch 1 cm lateral of and 1.2 cm below the roll axis,
-    in a body turned 90 deg about z (so its axis is the body's x); knee 1 cm forward of the thigh
-    line, 30 cm down (model axis -x, sign -1); ankle pitch 30 cm below the knee, back on the
-    line; ankle roll a second joint of the ankle body whose axis passes 1 cm below the pitch
-    axis; sole 8 cm below, turned back so that the sole frame is the base frame at q = 0.
+    Hip yaw 6 cm lateral, 2 cm below the base; hip roll 1.5 cm forward of, 1 cm lateral of and
+    3 cm below the hip-yaw body (model axis -x, sign -1; its axis passes 1 cm beside the yaw
+    axis); hip pitch 1.2 cm below the roll axis (and 1 cm along its own axis), in a body turned
+    90 deg about z (so its axis is the body's x; it passes 1.5 cm in front of the yaw axis);
+    knee 1 cm forward of the thigh line, 30 cm down (model axis -x, sign -1); ankle pitch 30 cm
+    below the knee, back on the line; ankle roll a second joint of the ankle body whose axis
+    passes 1 cm below the pitch axis; sole 7 cm below, turned back so that the sole frame is
+    the base frame at q = 0. No two consecutive axes intersect.
     """
     limits_b = np.stack([OFF_LO, OFF_HI], axis=1)
     sign = [1, -1, 1, -1, 1, 1]
@@ -63,7 +66,7 @@ def offset_leg() -> LegChain:
     return LegChain.from_offsets(
         pos=[
             [0.0, 0.06, -0.02],
-            [0.015, 0.0, -0.03],
+            [0.015, 0.01, -0.03],
             [0.0, 0.01, -0.012],
             [0.0, -0.01, -0.30],  # pitch body turned 90 deg: its -y is the base's +x
             [0.0, 0.01, -0.30],
@@ -194,10 +197,21 @@ def test_offset_leg_is_what_its_docstring_says() -> None:
     """Signs, the turned body and the anchor: checked on the geometry at q = 0 and small moves."""
     chain = offset_leg()
     p, R = chain_fk(chain, np.zeros(6))
-    # 6 + 1 cm lateral; 2 + 3 + 1.2 + 30 + 30 + 7 cm down (the ankle-roll anchor moves the axis,
-    # not the body); 1.5 + 1 - 1 cm forward.
-    assert np.allclose(p, [0.015, 0.07, -0.732], atol=1e-12)
+    # 6 + 1 + 1 cm lateral; 2 + 3 + 1.2 + 30 + 30 + 7 cm down (the ankle-roll anchor moves the
+    # axis, not the body); 1.5 + 1 - 1 cm forward.
+    assert np.allclose(p, [0.015, 0.08, -0.732], atol=1e-12)
     assert np.allclose(R, np.eye(3), atol=1e-12)
+    # No two consecutive axes meet: distance between the lines (anchors a, directions z).
+    f = chain_frames(chain, np.zeros(6))
+    for i in range(5):
+        a, b, za, zb = f["anchors"][i], f["anchors"][i + 1], f["axes"][i], f["axes"][i + 1]
+        nz = np.cross(za, zb)
+        d = (
+            abs(np.dot(b - a, nz)) / np.linalg.norm(nz)
+            if np.linalg.norm(nz) > 1e-12
+            else (np.linalg.norm(np.cross(b - a, za)))
+        )
+        assert d >= 0.01 - 1e-12, (i, d)
     J = chain_jacobian(chain, np.zeros(6))
     # bipedlab's signs: hip roll and ankle roll turn about +x, pitches and knee about +y.
     assert np.allclose(
@@ -284,8 +298,8 @@ def test_reaches_targets_on_a_leg_with_offset_axes() -> None:
     # Cold solves from the standing pose. Measured (seed 5): without the restart 293 of 300
     # converge and 7 end UNREACHABLE at a local minimum on the limits (hip pitch -1.6, knee 0;
     # targets with the foot folded up behind, knee > 2.1 rad and hip pitch > 0), which the
-    # restart from the midpoint of the limits reaches. Iterations: median 7, 99th percentile 61,
-    # worst 150 (a target with the foot upside down, hip pitch + knee + ankle pitch ~ pi - 0.24
+    # restart from the midpoint of the limits reaches. Iterations: median 7, 99th percentile 62,
+    # worst 149 (a target with the foot upside down, hip pitch + knee + ankle pitch ~ pi - 0.24
     # rad, where the hip-roll and ankle-roll axes are nearly parallel and convergence is only
     # linear), hence the budget of 200.
     prm = NumericalIKParams(
@@ -325,7 +339,7 @@ def test_warm_started_tracking_of_a_swing_trajectory() -> None:
         iters.append(res.iterations)
         ep, er = _pose_error(chain, res.q, p, R)
         assert ep <= 1e-6 and er <= 1e-6
-    # Measured: 48 ticks with 2 iterations, 72 with 3 (median 3), the first tick 5 (it jumps
+    # Measured: 47 ticks with 2 iterations, 73 with 3 (median 3), the first tick 5 (it jumps
     # 15 cm from the standing pose). Bounds: the median, and one iteration of margin on the rest.
     assert np.median(iters) <= 3
     assert max(iters[1:]) <= 4
