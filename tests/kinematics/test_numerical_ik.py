@@ -286,9 +286,10 @@ def test_numerical_ik_agrees_with_analytic(geom: LegGeometry) -> None:
         assert res.status is IKStatus.CONVERGED, (k, res)
         worst = max(worst, float(np.max(np.abs(res.q - leg_ik(geom, p, R, side)))))
         iters.append(res.iterations)
-    # Residual <= 1e-12 (m, rad) maps to joint angles through J^-1: with the knee >= 0.05 rad
-    # from straight, |J^-1| <= ~1e3 (m or rad -> rad) for these legs, so <= 1e-9 rad; 1e-8 is
-    # the bound.
+    # Residual <= 1e-12 (m, rad) maps to joint angles through J^-1: |J^-1|_2 <= 380 on these
+    # poses (measured; the knee stays >= 0.05 rad from straight), so <= ~4e-10 rad (measured
+    # worst 1.6e-10, hansaram7); 1e-8 is the bound asked for, with margin for the analytic
+    # side's own rounding.
     assert worst <= 1e-8
 
 
