@@ -5,6 +5,8 @@ unreachable targets, joint limits, parameter checks."""
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -275,7 +277,6 @@ def test_numerical_ik_agrees_with_analytic(geom: LegGeometry) -> None:
     prm = NumericalIKParams(tol_position=1e-12, tol_orientation=1e-12)
     rng = np.random.default_rng(4)
     worst = 0.0
-    iters = []
     for k, q in enumerate(_sample_q(geom, rng, 300)):
         side = "left" if k % 2 == 0 else "right"
         chain = LegChain.from_geometry(
@@ -285,7 +286,6 @@ def test_numerical_ik_agrees_with_analytic(geom: LegGeometry) -> None:
         res = chain_ik(chain, p, R, Q_STAND, params=prm)
         assert res.status is IKStatus.CONVERGED, (k, res)
         worst = max(worst, float(np.max(np.abs(res.q - leg_ik(geom, p, R, side)))))
-        iters.append(res.iterations)
     # Residual <= 1e-12 (m, rad) maps to joint angles through J^-1: |J^-1|_2 <= 380 on these
     # poses (measured; the knee stays >= 0.05 rad from straight), so <= ~4e-10 rad (measured
     # worst 1.6e-10, hansaram7); 1e-8 is the bound asked for, with margin for the analytic
@@ -406,3 +406,11 @@ def test_chain_ik_checks_its_input() -> None:
         ik.solve(np.zeros(3), -np.eye(3))
     with pytest.raises(ParameterError, match="R_target"):
         ik.solve(np.zeros(3), rpy_to_matrix(0.1, 0.2, 0.3) + 1e-3)
+
+
+def test_kinematics_import_does_not_load_numba() -> None:
+    """The compiled core is loaded on the first numerical solve, not on import (controllers and
+    the CLI import bipedlab.kinematics)."""
+    code = "import sys, bipedlab.kinematics; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
