@@ -7,9 +7,11 @@ inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5)): each it
 
 with ``e = [p_target - p; log(R_target R^T)]`` (base frame) and ``W = diag(1/L^2 I3, I3)``, ``L``
 the chain's reach (so position and orientation errors weigh alike: 1 rad ~ one leg length). The
-``E`` term damps far from the target and near singularities and vanishes at the solution
-(quadratic convergence); ``mu`` (from ``damping``) is raised tenfold after a step that does not
-lower ``E`` and lowered back after one that does, so each accepted step lowers the error.
+``E`` term damps far from the target and near singularities and vanishes at the solution (there
+the step is Gauss-Newton's, damped only by ``mu``); ``mu`` starts at ``damping``, is raised
+after a step that does not lower ``E`` (which is not taken) and lowered after one that does, by
+Nielsen's gain-ratio rule (Madsen, Nielsen and Tingleff 2004, "Methods for non-linear least
+squares problems", eq. 2.21).
 Joint limits: the step is box constrained (a joint at a limit that the step would push further
 out is held there, and the step is solved again for the others), then clipped into the limits,
 so every iterate, the answer included, is within limits. The answer is the best iterate.
