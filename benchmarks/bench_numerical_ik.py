@@ -2,7 +2,9 @@
 analytic ``leg_ik`` in the same run.
 
 Run: ``python benchmarks/bench_numerical_ik.py``. The pattern is seed 000's walk on HanSaRam-VII
-(``lipm_pattern``, 5 ms ticks); each tick solves both legs. The numerical IK runs on
+(``lipm_pattern``, 5 ms ticks); each tick solves both legs. The analytic baseline is timed with
+and without its input checks (controllers call ``leg_ik(..., check=False)``); the numerical IK
+always checks its target (in compiled code). The numerical IK runs on
 ``LegChain.from_geometry`` of the same legs, so the two answers are compared too. Times are
 medians of 5 passes over the pattern on a shared machine (noisy); the ratio is what to read.
 """
@@ -65,9 +67,19 @@ def main() -> None:
             for k, side in enumerate(SIDES):
                 leg_ik(geom, *tick[k], side)
 
-    t_ana = _median_time(analytic)
+    def analytic_unchecked() -> None:
+        for tick in ticks:
+            for k, side in enumerate(SIDES):
+                leg_ik(geom, *tick[k], side, check=False)
+
+    t_checked = _median_time(analytic)
+    t_ana = _median_time(analytic_unchecked)
     print(f"pattern: {n} ticks of {dt * 1e3:.0f} ms ({n * dt:.1f} s), both legs per tick")
-    print(f"analytic leg_ik        {t_ana / (2 * n) * 1e6:7.1f} us per leg")
+    print(f"analytic leg_ik (checked)      {t_checked / (2 * n) * 1e6:7.1f} us per leg")
+    print(
+        f"analytic leg_ik(check=False)   {t_ana / (2 * n) * 1e6:7.1f} us per leg "
+        "(the controllers' per-tick call; the ratios below are to this)"
+    )
     for label, prm in (
         ("default (tol 1e-9)", NumericalIKParams()),
         ("tol 1e-6 m / rad", NumericalIKParams(tol_position=1e-6, tol_orientation=1e-6)),
