@@ -414,3 +414,84 @@ def test_kinematics_import_does_not_load_numba() -> None:
     code = "import sys, bipedlab.kinematics; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+#: The offset test leg as MJCF (same numbers as offset_leg, the model's axes and signs): the
+#: mapping that from_offsets documents is checked against MuJoCo's own forward kinematics.
+_OFFSET_LEG_MJCF = """
+<mujoco>
+  <compiler angle="radian"/>
+  <worldbody>
+    <body name="base">
+      <body name="hy" pos="0 0.06 -0.02">
+        <joint name="hy" type="hinge" axis="0 0 1" range="-0.8 0.8"/>
+        <geom type="sphere" size="0.01" mass="1"/>
+        <body name="hr" pos="0.015 0.01 -0.03">
+          <joint name="hr" type="hinge" axis="-1 0 0" range="-0.5 0.5"/>
+          <geom type="sphere" size="0.01" mass="1"/>
+          <body name="hp" pos="0 0.01 -0.012" quat="{qz90}">
+            <joint name="hp" type="hinge" axis="1 0 0" range="-1.6 0.8"/>
+            <geom type="sphere" size="0.01" mass="1"/>
+            <body name="kn" pos="0 -0.01 -0.30">
+              <joint name="kn" type="hinge" axis="-1 0 0" range="-2.4 0"/>
+              <geom type="sphere" size="0.01" mass="1"/>
+              <body name="ankle" pos="0 0.01 -0.30">
+                <joint name="ap" type="hinge" axis="1 0 0" range="-1.0 1.0"/>
+                <joint name="ar" type="hinge" axis="0 -1 0" pos="0 0 -0.01" range="-0.6 0.6"/>
+                <geom type="sphere" size="0.01" mass="1"/>
+                <site name="sole" pos="0 0 -0.07" quat="{qzm90}"/>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def test_from_offsets_is_mujocos_kinematics() -> None:
+    mujoco = pytest.importorskip("mujoco")
+    fmt = " ".join
+    xml = _OFFSET_LEG_MJCF.format(
+        qz90=fmt(f"{v:.17g}" for v in _rz_quat(math.pi / 2)),
+        qzm90=fmt(f"{v:.17g}" for v in _rz_quat(-math.pi / 2)),
+    )
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    names = ["hy", "hr", "hp", "kn", "ap", "ar"]
+    sign = [1, -1, 1, -1, 1, 1]
+    jids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in names]
+    # The documented mapping, field by field (second joint of a body: zero offset).
+    pos, quat = [], []
+    for k, j in enumerate(jids):
+        b = m.jnt_bodyid[j]
+        same_body = k > 0 and b == m.jnt_bodyid[jids[k - 1]]
+        pos.append(np.zeros(3) if same_body else m.body_pos[b])
+        quat.append(np.array([1.0, 0, 0, 0]) if same_body else m.body_quat[b])
+    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "sole")
+    chain = LegChain.from_offsets(
+        pos=pos,
+        quat=quat,
+        axis=m.jnt_axis[jids],
+        anchor=m.jnt_pos[jids],
+        limits=m.jnt_range[jids],
+        sign=sign,
+        sole_pos=m.site_pos[site],
+        sole_quat=m.site_quat[site],
+        names=names,
+    )
+    ref = offset_leg()
+    assert np.allclose(chain.lo, ref.lo) and np.allclose(chain.hi, ref.hi)
+    rng = np.random.default_rng(8)
+    for q in rng.uniform(OFF_LO, OFF_HI, size=(50, 6)):
+        d.qpos[m.jnt_qposadr[jids]] = np.array(sign) * q
+        mujoco.mj_kinematics(m, d)
+        p, R = chain_fk(chain, q)
+        # MuJoCo computes in double precision with its own quaternion composition: rounding
+        # only (the base body sits at the world origin, unrotated).
+        assert np.max(np.abs(p - d.site_xpos[site])) <= 1e-12
+        assert np.max(np.abs(R - d.site_xmat[site].reshape(3, 3))) <= 1e-12
+        p_ref, _ = chain_fk(ref, q)
+        assert np.max(np.abs(p - p_ref)) <= 1e-12

@@ -307,11 +307,14 @@ class LegChain:
 
         For an MJCF leg (``m`` a ``mujoco.MjModel``, ``j`` the joint ids base to foot, ``b =
         m.jnt_bodyid[j]``): ``pos = m.body_pos[b]``, ``quat = m.body_quat[b]``, ``axis =
-        m.jnt_axis[j]``, ``anchor = m.jnt_pos[j]``, ``limits = m.jnt_range[j]``; for the second
-        and later joints of one body, ``pos = 0`` and ``quat = (1, 0, 0, 0)``. The first body's
-        ``pos``/``quat`` must be expressed in the base (floating body) frame: if bodies lie between
-        the base and the first leg joint, compose their offsets first. The sole: ``sole_pos`` /
-        ``sole_quat`` of a site (or the sole plane's centre) in the last joint's body.
+        m.jnt_axis[j]``, ``anchor = m.jnt_pos[j]``, ``limits = m.jnt_range[j]`` (the compiled
+        model is in radians whatever the MJCF's ``<compiler angle>``); for the second and later
+        joints of one body, ``pos = 0`` and ``quat = (1, 0, 0, 0)``. The first body's
+        ``pos``/``quat`` must be expressed in the base (floating body) frame: if bodies lie
+        between the base and the first leg joint, compose their offsets first. The sole:
+        ``sole_pos``/``sole_quat`` of a site (``m.site_pos``, ``m.site_quat``) or of the sole
+        plane's centre, in the last joint's body. ``tests/kinematics/test_numerical_ik.py``
+        checks this mapping against ``mujoco.mj_kinematics``.
 
         Args:
             pos: (n, 3) body positions in the parent body [m].
