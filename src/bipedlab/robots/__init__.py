@@ -11,6 +11,11 @@ Example:
     >>> xml = build_mjcf(robot)
 """
 
+from bipedlab.robots._contact import (
+    CONTACT_MODELS,
+    ContactParams,
+    restitution_of_damping_ratio,
+)
 from bipedlab.robots._description import (
     Bushing,
     FootSensorKind,
@@ -20,11 +25,14 @@ from bipedlab.robots._description import (
     ServoParams,
     SoleGeometry,
 )
-from bipedlab.robots._mjcf import CONTACT_SOLREF, build_mjcf
+from bipedlab.robots._mjcf import CONTACT_SOLREF, build_mjcf, build_sole_mjcf
 from bipedlab.robots._registry import get_robot, list_robots, register_robot
 
 __all__ = [
+    "CONTACT_MODELS",
     "CONTACT_SOLREF",
+    "ContactParams",
+    "restitution_of_damping_ratio",
     "Bushing",
     "FootSensorKind",
     "Link",
@@ -33,6 +41,7 @@ __all__ = [
     "ServoParams",
     "SoleGeometry",
     "build_mjcf",
+    "build_sole_mjcf",
     "get_robot",
     "list_robots",
     "register_robot",

@@ -21,6 +21,7 @@ import numpy as np
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab.kinematics import LEG_JOINTS, LEG_ORDER, LegGeometry, joint_names
+from bipedlab.robots._contact import ContactParams
 
 __all__ = [
     "Bushing",
@@ -287,7 +288,10 @@ class RobotDescription:
         noise: sensor noise levels (used when the simulator's noise option is on).
         control_period: controller sampling period [s], > 0.
         physics_timestep: MuJoCo integration step [s], > 0 and dividing ``control_period``.
-        friction: sole-floor Coulomb friction coefficient [-], > 0.
+        friction: sole-floor Coulomb friction coefficient [-], > 0 (the one MuJoCo uses: the
+            soles take priority over the floor).
+        contact: the compliant sole contact (:class:`~bipedlab.robots.ContactParams`), used
+            with the ``compliant`` contact model.
         nominal_knee: knee angle of the standing posture [rad], >= 0.
         source: citation of the numbers used.
     """
@@ -310,6 +314,7 @@ class RobotDescription:
     friction: float = 1.0
     nominal_knee: float = 0.5
     source: str = ""
+    contact: ContactParams = field(default_factory=ContactParams)
 
     def __post_init__(self) -> None:
         if not self.name or not self.name.replace("_", "").isalnum():
@@ -356,6 +361,14 @@ class RobotDescription:
                 self.physics_timestep,
             )
         check_range("friction", self.friction, 0.0, 10.0, lo_open=True)
+        if not isinstance(self.contact, ContactParams):
+            raise ParameterError("contact", "a bipedlab.robots.ContactParams", self.contact)
+        if self.contact.sole_timeconst_s < 2 * self.physics_timestep:
+            raise ParameterError(
+                "contact.sole_timeconst_s",
+                f">= 2 physics steps = {2 * self.physics_timestep:g} s",
+                self.contact.sole_timeconst_s,
+            )
         check_range("nominal_knee", self.nominal_knee, 0.0, 2.5, unit="rad")
         if self.sole.thickness > self.leg.ankle_to_sole and self.leg.ankle_to_sole > 0:
             raise ParameterError(

@@ -33,14 +33,45 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from bipedlab.kinematics import LEG_JOINTS, LEG_ORDER, side_sign
+from bipedlab.robots._contact import check_contact_model
 from bipedlab.robots._description import FootSensorKind, Link, RobotDescription
 
-__all__ = ["build_mjcf", "CONTACT_SOLREF"]
+__all__ = ["CONTACT_SOLREF", "build_mjcf", "build_sole_mjcf"]
 
-#: Contact time constant and damping ratio of the sole-floor contact (MuJoCo ``solref``).
-#: 5 ms is stiff enough that a sole sinks well under 1 mm under the robot's weight and at least
-#: twice the physics step, as MuJoCo requires for a stable soft contact.
-CONTACT_SOLREF = (0.005, 1.0)
+#: Contact time constant and damping ratio of the ``rigid`` sole-floor contact (MuJoCo
+#: ``solref``). Before issue 10 the sole carried (0.005, 1.0) and the floor MuJoCo's default
+#: (0.02, 1.0) at equal priority, so MuJoCo used their mean, (0.0125, 1.0); that is the value
+#: written now (with the sole's priority), so the ``rigid`` contact at mu = 1 is unchanged.
+CONTACT_SOLREF = (0.0125, 1.0)
+
+
+def _cone(contact: str) -> str:
+    """Friction-cone options: the ``compliant`` contact uses the elliptic (isotropic Coulomb)
+    cone with ``impratio`` 10, which makes MuJoCo's soft friction 10x stiffer than the normal
+    contact, so a sole loaded below its friction limit creeps 10x less (0.3 mrad/s instead of
+    3 mrad/s under 80 % of the torsional limit on hansaram7)."""
+    if contact == "rigid":
+        return 'cone="pyramidal"'
+    return 'cone="elliptic" impratio="10"'
+
+
+def _sole_class(desc: RobotDescription, contact: str) -> str:
+    """The ``sole`` default class: priority 1 over the floor, so its friction is the one used."""
+    mu = desc.friction
+    if contact == "rigid":
+        return (
+            f'<default class="sole"><geom contype="1" conaffinity="1" condim="3" group="0" '
+            f'priority="1" friction="{mu:.9g} 0.005 0.0001" solref="{_f(*CONTACT_SOLREF)}" '
+            'rgba="0.15 0.15 0.15 1"/></default>'
+        )
+    c = desc.contact
+    return (
+        f'<default class="sole"><geom contype="1" conaffinity="1" condim="4" group="0" '
+        f'priority="1" friction="{mu:.9g} {c.torsional_coefficient(mu):.9g} 0" '
+        f'solref="{_f(c.sole_timeconst_s, c.sole_dampratio)}" '
+        'rgba="0.15 0.15 0.15 1"/></default>'
+    )
+
 
 _AXES = {
     "hip_yaw": "0 0 1",
@@ -170,7 +201,7 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
     return out
 
 
-def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
+def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0, contact: str = "rigid") -> str:
     """The MJCF XML string of a robot standing on a flat floor.
 
     The base is placed with straight legs and the soles on the floor; the simulator's
@@ -179,11 +210,17 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
     Args:
         desc: The robot.
         floor_size: Half-size of the floor plane [m] (collision is infinite either way).
+        contact: Sole-floor contact model, ``"rigid"`` (default: sliding friction, critically
+            damped, as before issue 10) or ``"compliant"`` (sliding and torsional friction,
+            elliptic cone, the robot's :class:`~bipedlab.robots.ContactParams`); see
+            :mod:`bipedlab.robots._contact`.
 
     Returns:
         The MJCF document.
     """
+    check_contact_model(contact)
     leg, sv = desc.leg, desc.servo
+    cone = _cone(contact)
     m_b, c_b, i_b = _combined_inertial(desc.body_links)
     h = desc.height
     z0 = leg.leg_length - leg.hip_offset_z
@@ -192,15 +229,13 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
         f"<mujoco model={quoteattr(desc.name)}>",
         '<compiler angle="radian" autolimits="true"/>',
         f'<option timestep="{desc.physics_timestep:.9g}" integrator="implicitfast" '
-        'gravity="0 0 -9.81" cone="pyramidal"/>',
+        f'gravity="0 0 -9.81" {cone}/>',
         '<visual><quality shadowsize="0"/><global offwidth="1280" offheight="720"/>'
         '<headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/></visual>',
         "<default>",
         '<geom contype="0" conaffinity="0" density="0"/>',
         '<default class="visual"><geom contype="0" conaffinity="0" group="1"/></default>',
-        f'<default class="sole"><geom contype="1" conaffinity="1" condim="3" group="0" '
-        f'friction="{desc.friction:.9g} 0.005 0.0001" solref="{_f(*CONTACT_SOLREF)}" '
-        'rgba="0.15 0.15 0.15 1"/></default>',
+        _sole_class(desc, contact),
         '<site group="3"/>',
         "</default>",
         "<asset>",
@@ -247,3 +282,52 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
     ]
     assert math.isfinite(m_b)
     return "\n".join(lines)
+
+
+def build_sole_mjcf(
+    desc: RobotDescription, *, mass: float | None = None, contact: str = "compliant"
+) -> str:
+    """The MJCF of one of the robot's soles as a free rigid body above the floor (for the
+    drop, slip and torsion tests of ``bipedlab robots characterise``).
+
+    The body is the left sole box (the robot's ``sole`` contact class, so friction and
+    compliance are those of the robot model) carrying ``mass`` as a uniform box; its free
+    joint is ``sole``, its centre 1 m above the floor (the caller places it).
+
+    Args:
+        desc: The robot (sole geometry, friction, contact parameters, physics step).
+        mass: Mass carried by the sole [kg], > 0 (default the robot's mass).
+        contact: ``"rigid"`` or ``"compliant"`` (see :func:`build_mjcf`).
+
+    Returns:
+        The MJCF document.
+    """
+    check_contact_model(contact)
+    m = desc.mass if mass is None else float(mass)
+    if not m > 0:
+        raise ValueError(f"mass must be > 0 kg, got {mass!r}")
+    sole = desc.sole
+    box = Link("sole_body", m, (sole.length, sole.width, sole.thickness))
+    cone = _cone(contact)
+    half = _f(sole.length / 2, sole.width / 2, sole.thickness / 2)
+    return "\n".join(
+        [
+            f"<mujoco model={quoteattr(desc.name + '_sole')}>",
+            '<compiler angle="radian" autolimits="true"/>',
+            f'<option timestep="{desc.physics_timestep:.9g}" integrator="implicitfast" '
+            f'gravity="0 0 -9.81" {cone}/>',
+            "<default>",
+            '<geom contype="0" conaffinity="0" density="0"/>',
+            _sole_class(desc, contact),
+            "</default>",
+            "<worldbody>",
+            '<geom name="floor" type="plane" size="5 5 0.05" contype="1" conaffinity="1"/>',
+            '<body name="sole" pos="0 0 1">',
+            '<freejoint name="sole"/>',
+            _inertial(m, np.zeros(3), np.diag(box.inertia)),
+            f'<geom name="sole_geom" class="sole" type="box" size="{half}"/>',
+            "</body>",
+            "</worldbody>",
+            "</mujoco>",
+        ]
+    )

@@ -30,6 +30,7 @@ from bipedlab._params import check_int, check_range
 from bipedlab.control.filters import FirstOrderLowPass as _LowPass
 from bipedlab.kinematics import LEG_ORDER, matrix_to_rpy
 from bipedlab.robots import FootSensorKind, RobotDescription, build_mjcf, get_robot
+from bipedlab.robots._contact import check_contact_model
 from bipedlab.sim._mj import mujoco
 from bipedlab.sim._types import Observation, TrueState
 
@@ -51,6 +52,11 @@ class SimOptions:
             the robot's default (HanSaRam-VII 10 ms as seed 000 filters its FSRs; HRP-2LR 0).
         control_period: override of the robot's control period [s], or ``None``.
         physics_timestep: override of the robot's physics step [s], or ``None``.
+        friction: sole-floor friction coefficient of this run [-], in (0, 10], or ``None`` for
+            the robot's :attr:`~bipedlab.robots.RobotDescription.friction`.
+        contact: sole-floor contact model, ``"rigid"`` or ``"compliant"`` (see
+            :func:`bipedlab.robots.build_mjcf`), or ``None``: ``rigid`` (the contact before
+            issue 10).
     """
 
     noise: bool = True
@@ -59,6 +65,8 @@ class SimOptions:
     foot_lowpass_s: float | None = None
     control_period: float | None = None
     physics_timestep: float | None = None
+    friction: float | None = None
+    contact: str | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.noise, bool):
@@ -73,6 +81,15 @@ class SimOptions:
             check_range(
                 "physics_timestep", self.physics_timestep, 0.0, 0.01, lo_open=True, unit="s"
             )
+        if self.friction is not None:
+            check_range("friction", self.friction, 0.0, 10.0, lo_open=True)
+        if self.contact is not None:
+            check_contact_model(self.contact)
+
+    @property
+    def contact_model(self) -> str:
+        """The contact model this run uses (``contact``, or ``rigid`` when ``None``)."""
+        return "rigid" if self.contact is None else self.contact
 
 
 class Simulator:
@@ -93,16 +110,18 @@ class Simulator:
     def __init__(self, robot: str | RobotDescription, options: SimOptions | None = None) -> None:
         self.options = options or SimOptions()
         desc = get_robot(robot)
-        if self.options.control_period is not None or self.options.physics_timestep is not None:
+        o = self.options
+        if o.control_period is not None or o.physics_timestep is not None or o.friction:
             import dataclasses
 
             desc = dataclasses.replace(
                 desc,
-                control_period=self.options.control_period or desc.control_period,
-                physics_timestep=self.options.physics_timestep or desc.physics_timestep,
+                control_period=o.control_period or desc.control_period,
+                physics_timestep=o.physics_timestep or desc.physics_timestep,
+                friction=o.friction or desc.friction,
             )
         self.robot = desc
-        self.xml = build_mjcf(desc)
+        self.xml = build_mjcf(desc, contact=o.contact_model)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         self.control_period = desc.control_period
@@ -364,10 +383,11 @@ class Simulator:
         """True floor contact forces: per-foot vertical force (2,) [N] and the centre of
         pressure of all floor contacts (2,) [m] (NaN when nothing touches).
 
-        Vectorised over the contacts for pyramidal friction cones of dimension 3 (the robots'
-        MJCF): the normal force is the sum of the four pyramid-edge forces, the tangential
-        ones ``mu_i (f_2i - f_2i+1)`` (MuJoCo's ``mju_decodePyramid``); any other contact
-        goes through ``mj_contactForce``. Tested equal to ``mj_contactForce`` in tests/sim.
+        Vectorised over the contacts when all have the same condim: for pyramidal cones the
+        normal force is the sum of the pyramid-edge forces, the tangential ones
+        ``mu_i (f_2i - f_2i+1)`` (MuJoCo's ``mju_decodePyramid``); for elliptic cones the rows
+        are the contact-frame components. Anything else goes through ``mj_contactForce``.
+        Tested equal to ``mj_contactForce`` in tests/sim.
         """
         m, d = self.model, self.data
         ncon = d.ncon
@@ -377,14 +397,19 @@ class Simulator:
         geom = con.geom
         adr = con.efc_address
         frame = con.frame  # rows: normal, tangent 1, tangent 2 (world); z components 2, 5, 8
-        if self._pyramidal and (con.dim == 3).all() and (adr >= 0).all():
-            f = d.efc_force[adr[:, None] + _PYR4]
+        dim = con.dim
+        uniform = (dim == dim[0]).all() and dim[0] >= 3 and (adr >= 0).all()
+        if uniform and self._pyramidal:
+            f = d.efc_force[adr[:, None] + np.arange(2 * (dim[0] - 1))]
             mu = con.friction
             fvert = np.abs(
                 f.sum(axis=1) * frame[:, 2]
                 + mu[:, 0] * (f[:, 0] - f[:, 1]) * frame[:, 5]
                 + mu[:, 1] * (f[:, 2] - f[:, 3]) * frame[:, 8]
             )
+        elif uniform:  # elliptic: rows are normal, tangent 1, tangent 2 (, spin...)
+            f = d.efc_force[adr[:, None] + _ELL3]
+            fvert = np.abs(f[:, 0] * frame[:, 2] + f[:, 1] * frame[:, 5] + f[:, 2] * frame[:, 8])
         else:
             fvert = np.zeros(ncon)
             buf = np.zeros(6)
@@ -471,8 +496,8 @@ class Simulator:
         return tilt > tilt_limit or d.xpos[self._base][2] < height_ratio * h0
 
 
-#: Offsets of the four pyramid-edge rows of a condim-3 contact in ``efc_force``.
-_PYR4 = np.arange(4)
+#: Offsets of the normal and two tangential rows of an elliptic contact in ``efc_force``.
+_ELL3 = np.arange(3)
 
 #: Sign turning MuJoCo's force/torque sensor reading into the ground reaction on the robot
 #: (checked by tests/sim: standing, the vertical force is +m g).

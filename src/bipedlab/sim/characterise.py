@@ -1,0 +1,265 @@
+"""Measure the simulated plant the way one would measure the real robot.
+
+``bipedlab robots characterise ROBOT`` runs these tests and writes a JSON and figures:
+
+* :func:`sole_drop` - one sole, carrying the robot's mass as a rigid block, dropped flat from
+  a height: peak force, coefficient of restitution (rebound / impact speed of the first
+  bounce), number of bounces, and the energy balance (work of the contact forces against the
+  change of kinetic energy);
+* :func:`slip_onset` - the same sole loaded by its weight and pushed sideways by a slowly
+  rising force: the force / normal force ratio at which it starts sliding;
+* :func:`torsional_limit` - the same sole under a slowly rising yaw torque: the torque at
+  which it starts turning;
+* joint step responses, closed-loop bandwidth and the body's vertical mode (see the
+  functions below).
+
+It lives in :mod:`bipedlab.sim` because it drives MuJoCo models directly (a lone sole, a
+fixed-base leg, the standing robot): it measures the adapter's plant, not a paper's result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bipedlab._errors import ParameterError
+from bipedlab._params import check_range
+from bipedlab.robots import RobotDescription, build_sole_mjcf, get_robot
+from bipedlab.sim._mj import mujoco
+
+__all__ = ["DropResult", "slip_onset", "sole_drop", "torsional_limit"]
+
+_G = 9.81
+
+#: Sliding speed that counts as "the sole slips" [m/s]; MuJoCo's soft friction lets a loaded
+#: sole creep at about 1 mm/s below the limit, so the threshold sits above that.
+SLIP_SPEED = 5e-3
+
+#: Yaw rate that counts as "the sole turns" [rad/s] (the same creep argument, over the sole's
+#: corner radius of 2-10 cm).
+TURN_RATE = 0.1
+
+#: Height of the sole above the floor that counts as airborne when counting bounces [m].
+BOUNCE_CLEARANCE = 1e-4
+
+
+def _sole_model(
+    robot: str | RobotDescription, contact: str, mass: float | None, friction: float | None
+) -> tuple[RobotDescription, mujoco.MjModel, mujoco.MjData]:
+    import dataclasses
+
+    desc = get_robot(robot)
+    if friction is not None:
+        desc = dataclasses.replace(desc, friction=float(friction))
+    m = mujoco.MjModel.from_xml_string(build_sole_mjcf(desc, mass=mass, contact=contact))
+    return desc, m, mujoco.MjData(m)
+
+
+def _normal_and_tangential(m: mujoco.MjModel, d: mujoco.MjData) -> tuple[float, np.ndarray]:
+    """Total floor normal force [N] and tangential force (world x, y) [N] on the sole."""
+    buf = np.zeros(6)
+    fn, ft = 0.0, np.zeros(3)
+    for i in range(d.ncon):
+        mujoco.mj_contactForce(m, d, i, buf)
+        fw = d.contact.frame[i].reshape(3, 3).T @ buf[:3]
+        fn += fw[2]
+        ft += fw
+    return abs(fn), ft[:2]
+
+
+@dataclass(frozen=True)
+class DropResult:
+    """Outcome of :func:`sole_drop`.
+
+    Attributes:
+        height_m: drop height (sole plane above the floor at release) [m].
+        impact_speed: downward speed just before the first contact [m/s].
+        rebound_speed: upward speed when the sole leaves the floor the first time [m/s]
+            (0 if it does not leave it).
+        restitution: ``rebound_speed / impact_speed`` [-].
+        peak_force_N: largest total normal force [N].
+        bounces: number of flights after the first touch-down that rise more than
+            :data:`BOUNCE_CLEARANCE` above the floor [-].
+        contact_work_J: work of the contact forces on the sole from just before the first
+            touch-down to the first lift-off [J] (negative: the contact dissipates).
+        gravity_work_J: work of gravity over the same interval [J].
+        kinetic_change_J: change of kinetic energy over the same interval [J]; the energy
+            balance is ``kinetic_change_J = contact_work_J + gravity_work_J``, each work
+            summed per physics step as force x step x mean velocity of the step.
+        t: time samples [s]; z: sole-plane height [m]; force: total normal force [N].
+    """
+
+    height_m: float
+    impact_speed: float
+    rebound_speed: float
+    restitution: float
+    peak_force_N: float
+    bounces: int
+    contact_work_J: float
+    gravity_work_J: float
+    kinetic_change_J: float
+    t: np.ndarray
+    z: np.ndarray
+    force: np.ndarray
+
+
+def sole_drop(
+    robot: str | RobotDescription,
+    height: float,
+    *,
+    contact: str = "compliant",
+    mass: float | None = None,
+    duration: float = 0.5,
+) -> DropResult:
+    """Drop one sole flat from ``height`` [m] and measure the impact.
+
+    Args:
+        robot: robot name or description.
+        height: drop height of the sole plane [m], in (0, 0.5].
+        contact: ``"rigid"`` or ``"compliant"``.
+        mass: mass the sole carries [kg] (default the robot's mass).
+        duration: simulated time [s].
+
+    Returns:
+        :class:`DropResult`.
+    """
+    check_range("height", height, 0.0, 0.5, lo_open=True, unit="m")
+    desc, m, d = _sole_model(robot, contact, mass, None)
+    half = desc.sole.thickness / 2
+    d.qpos[2] = height + half
+    mujoco.mj_forward(m, d)
+    mass_ = float(m.body_mass[1])
+    n = int(round(duration / m.opt.timestep))
+    t, z, fz = np.zeros(n), np.zeros(n), np.zeros(n)
+    vz = np.zeros(n)
+    touched = lifted = False
+    impact = rebound = 0.0
+    work = 0.0
+    gwork = 0.0
+    e0 = None
+    e1 = None
+    bounces = 0
+    airborne_high = False
+    in_flight = False
+    for k in range(n):
+        v_before = d.qvel[2]
+        ke_before = 0.5 * mass_ * float(d.qvel[:3] @ d.qvel[:3])
+        mujoco.mj_step(m, d)
+        fn, _ = _normal_and_tangential(m, d)
+        t[k], z[k], fz[k], vz[k] = d.time, d.qpos[2] - half, fn, d.qvel[2]
+        c = d.ncon > 0
+        if c and not touched:
+            touched, impact = True, -v_before
+            e0 = ke_before
+        if touched and not lifted:
+            if c:
+                # contact work over this step: the force MuJoCo applied during it times the
+                # mean velocity of the step (so that a force that is the one acting balances
+                # the change of kinetic energy with gravity's work exactly)
+                step_dz = m.opt.timestep * 0.5 * (v_before + d.qvel[2])
+                work += fn * step_dz
+                gwork -= mass_ * _G * step_dz
+            else:  # no contact force in this step: the sole left the floor at its start
+                lifted, rebound = True, max(0.0, float(v_before))
+                e1 = ke_before
+        # bounce counting (after the first touch-down)
+        if touched:
+            if not c and not in_flight:
+                in_flight, airborne_high = True, False
+            if in_flight and z[k] > BOUNCE_CLEARANCE:
+                airborne_high = True
+            if c and in_flight:
+                in_flight = False
+                bounces += int(airborne_high)
+    if in_flight and airborne_high:
+        bounces += 1
+    dE = (e1 - e0) if (e0 is not None and e1 is not None) else float("nan")
+    return DropResult(
+        height_m=float(height),
+        impact_speed=float(impact),
+        rebound_speed=float(rebound),
+        restitution=float(rebound / impact) if impact > 0 else float("nan"),
+        peak_force_N=float(fz.max()),
+        bounces=bounces,
+        contact_work_J=float(work) if lifted else float("nan"),
+        gravity_work_J=float(gwork) if lifted else float("nan"),
+        kinetic_change_J=float(dE),
+        t=t,
+        z=z,
+        force=fz,
+    )
+
+
+def _settle(m: mujoco.MjModel, d: mujoco.MjData, half: float, settle_s: float) -> None:
+    d.qpos[2] = half
+    mujoco.mj_forward(m, d)
+    mujoco.mj_step(m, d, int(round(settle_s / m.opt.timestep)))
+
+
+def slip_onset(
+    robot: str | RobotDescription,
+    *,
+    contact: str = "compliant",
+    friction: float | None = None,
+    rate: float = 0.2,
+    mass: float | None = None,
+) -> float:
+    """Push the loaded sole sideways (+y) with a force rising at ``rate`` x its weight per
+    second; return the applied force / normal force (the weight: the push is horizontal) at
+    which it slides faster than :data:`SLIP_SPEED` [-].
+
+    Args:
+        robot: robot name or description.
+        contact: ``"rigid"`` or ``"compliant"``.
+        friction: friction coefficient (default the robot's).
+        rate: rise rate of the force ratio [1/s], in (0, 10].
+        mass: mass the sole carries [kg] (default the robot's mass).
+    """
+    check_range("rate", rate, 0.0, 10.0, lo_open=True, unit="1/s")
+    desc, m, d = _sole_model(robot, contact, mass, friction)
+    _settle(m, d, desc.sole.thickness / 2, 0.2)
+    w = float(m.body_mass[1]) * _G
+    t0 = d.time
+    limit = 3.0 * desc.friction / rate + 1.0
+    while d.time - t0 < limit:
+        d.xfrc_applied[1, 1] = rate * (d.time - t0) * w
+        mujoco.mj_step(m, d)
+        if abs(d.qvel[1]) > SLIP_SPEED:
+            return float(d.xfrc_applied[1, 1] / w)
+    raise ParameterError("friction", f"a sole that slips below {3 * desc.friction:g} x N", 0)
+
+
+def torsional_limit(
+    robot: str | RobotDescription,
+    *,
+    contact: str = "compliant",
+    friction: float | None = None,
+    rate: float | None = None,
+    mass: float | None = None,
+) -> float:
+    """Turn the loaded sole about the vertical through its centre with a torque rising at
+    ``rate`` [N m/s]; return the torque at which it turns faster than :data:`TURN_RATE`
+    [N m].
+
+    Args:
+        robot: robot name or description.
+        contact: ``"rigid"`` or ``"compliant"``.
+        friction: friction coefficient (default the robot's).
+        rate: torque rise rate [N m/s] (default: ``0.2 mu m g r`` per second, ``r`` the
+            sole's corner radius).
+        mass: mass the sole carries [kg] (default the robot's mass).
+    """
+    desc, m, d = _sole_model(robot, contact, mass, friction)
+    _settle(m, d, desc.sole.thickness / 2, 0.2)
+    w = float(m.body_mass[1]) * _G
+    r = float(np.hypot(desc.sole.length / 2, desc.sole.width / 2))
+    scale = desc.friction * w * r
+    rate = 0.2 * scale if rate is None else float(rate)
+    t0 = d.time
+    while d.time - t0 < 3.0 * scale / rate + 1.0:
+        d.xfrc_applied[1, 5] = rate * (d.time - t0)
+        mujoco.mj_step(m, d)
+        if abs(d.qvel[5]) > TURN_RATE:
+            return float(d.xfrc_applied[1, 5])
+    raise ParameterError("friction", "a sole that turns below 3 mu m g r", 0)
