@@ -22,6 +22,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-noise", action="store_true", help="turn sensor noise off")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
     p.add_argument("--servo-delay", type=float, default=0.0, help="servo delay [s] (default 0)")
+    p.add_argument(
+        "--drive",
+        default="ideal",
+        help="joint drives: ideal (default, PD position servos), geared (two-mass geared "
+        "drives, with the compliant sole contact) or robot (as the robot description selects)",
+    )
+    p.add_argument(
+        "--friction",
+        type=float,
+        default=None,
+        help="sole-floor friction coefficient (default: the robot's)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_run)
 
@@ -29,7 +41,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _run(args: argparse.Namespace) -> int:
     from bipedlab.sim import SimOptions, walk
 
-    opts = SimOptions(noise=not args.no_noise, seed=args.seed, servo_delay_s=args.servo_delay)
+    opts = SimOptions(
+        noise=not args.no_noise,
+        seed=args.seed,
+        servo_delay_s=args.servo_delay,
+        drive=args.drive,
+        friction=args.friction,
+    )
     res = walk(
         args.robot,
         steps=args.steps,

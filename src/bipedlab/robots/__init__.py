@@ -25,12 +25,16 @@ from bipedlab.robots._description import (
     ServoParams,
     SoleGeometry,
 )
+from bipedlab.robots._drives import DRIVE_KINDS, DriveParams, distal_inertia
 from bipedlab.robots._mjcf import CONTACT_SOLREF, build_mjcf, build_sole_mjcf
 from bipedlab.robots._registry import get_robot, list_robots, register_robot
 
 __all__ = [
     "CONTACT_MODELS",
     "CONTACT_SOLREF",
+    "DRIVE_KINDS",
+    "DriveParams",
+    "distal_inertia",
     "ContactParams",
     "restitution_of_damping_ratio",
     "Bushing",

@@ -55,6 +55,14 @@ class ContactParams:
     :func:`restitution_of_damping_ratio` (``solimp``'s impedance ramp moves it a little; the
     drop test of ``bipedlab robots characterise`` measures it).
 
+    The robots' values follow one rule: the sole as stiff as the explicit integration of the
+    contact allows, ``omega dt = dt / (timeconst dampratio) = 0.2`` (at ``omega dt`` = 0.67 a
+    sole resting on the floor kept hopping in a numerical limit cycle; at 0.2 it settles), and
+    ``dampratio`` 0.5 for a restitution of 0.16 (linear model). Real rubber soles are stiffer
+    (a 2 mm pad of a 1-5 MPa rubber under a 6 x 4 cm sole: 1-6e6 N/m, ~1000 rad/s under
+    hansaram7's 5.3 kg, against 200 rad/s here), so the simulated peak forces are lower than a
+    rigid-block estimate would give.
+
     Attributes:
         sole_timeconst_s: MuJoCo contact time constant [s], > 0 (at least twice the physics
             step, as MuJoCo requires for a stable soft contact).
@@ -64,8 +72,8 @@ class ContactParams:
             radius ``a``), MuJoCo's torsional friction coefficient ``(2/3) mu a``.
     """
 
-    sole_timeconst_s: float = 0.02
-    sole_dampratio: float = 0.4
+    sole_timeconst_s: float = 0.01
+    sole_dampratio: float = 0.5
     torsional_patch_m: float = 0.005
 
     def __post_init__(self) -> None:

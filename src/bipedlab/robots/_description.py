@@ -22,6 +22,7 @@ from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab.kinematics import LEG_JOINTS, LEG_ORDER, LegGeometry, joint_names
 from bipedlab.robots._contact import ContactParams
+from bipedlab.robots._drives import DriveParams
 
 __all__ = [
     "Bushing",
@@ -292,6 +293,8 @@ class RobotDescription:
             soles take priority over the floor).
         contact: the compliant sole contact (:class:`~bipedlab.robots.ContactParams`), used
             with the ``compliant`` contact model.
+        drives: the joint drives (:class:`~bipedlab.robots.DriveParams`: per-joint kind and
+            the geared drive's parameters), or ``None`` (ideal servos only).
         nominal_knee: knee angle of the standing posture [rad], >= 0.
         source: citation of the numbers used.
     """
@@ -315,6 +318,7 @@ class RobotDescription:
     nominal_knee: float = 0.5
     source: str = ""
     contact: ContactParams = field(default_factory=ContactParams)
+    drives: DriveParams | None = None
 
     def __post_init__(self) -> None:
         if not self.name or not self.name.replace("_", "").isalnum():
@@ -361,6 +365,17 @@ class RobotDescription:
                 self.physics_timestep,
             )
         check_range("friction", self.friction, 0.0, 10.0, lo_open=True)
+        if self.drives is not None:
+            if not isinstance(self.drives, DriveParams):
+                raise ParameterError("drives", "a bipedlab.robots.DriveParams or None", self.drives)
+            n = self.control_period / self.drives.servo_period
+            m = self.drives.servo_period / self.physics_timestep
+            if abs(n - round(n)) > 1e-9 or abs(m - round(m)) > 1e-9:
+                raise ParameterError(
+                    "drives.servo_period",
+                    "a multiple of physics_timestep dividing control_period",
+                    self.drives.servo_period,
+                )
         if not isinstance(self.contact, ContactParams):
             raise ParameterError("contact", "a bipedlab.robots.ContactParams", self.contact)
         if self.contact.sole_timeconst_s < 2 * self.physics_timestep:

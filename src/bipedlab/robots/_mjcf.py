@@ -32,9 +32,11 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from bipedlab._errors import ParameterError
 from bipedlab.kinematics import LEG_JOINTS, LEG_ORDER, side_sign
 from bipedlab.robots._contact import check_contact_model
 from bipedlab.robots._description import FootSensorKind, Link, RobotDescription
+from bipedlab.robots._drives import DRIVE_KINDS
 
 __all__ = ["CONTACT_SOLREF", "build_mjcf", "build_sole_mjcf"]
 
@@ -120,8 +122,9 @@ def _mirror(link: Link, sign: int) -> Link:
     return Link(link.name, link.mass, link.size, (x, -y, z), link.rgba)
 
 
-def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
+def _leg_xml(desc: RobotDescription, side: str, kinds: tuple[str, ...]) -> list[str]:
     leg, servo, sole = desc.leg, desc.servo, desc.sole
+    dv = desc.drives
     s = side_sign(side)
     # joint origins relative to the previous joint (straight leg): the three hip axes meet at
     # the hip joint, the two ankle axes at the ankle joint.
@@ -139,11 +142,25 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
         full = f"{side}_{jname}"
         body = f"{side}_foot" if jname == "ankle_roll" else f"{side}_{link.name}"
         ident = np.diag(link.inertia)
+        if kinds[i] == "geared":
+            assert dv is not None  # checked by the caller
+            # the motor rotor turns in the parent link, on the joint's axis; its inertia is
+            # the joint armature of its own hinge (the rotor body itself is massless)
+            out.append(f'<body name="{full}_rotor" pos="{_f(*offsets[jname])}">')
+            out.append(
+                f'<joint name="{full}_motor" axis="{_AXES[jname]}" '
+                f'armature="{dv.motor_inertia[i]:.9g}" damping="{dv.viscous[i]:.9g}"/>'
+            )
+            out.append('<inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>')
+            out.append("</body>")
+            armature, damping = dv.output_inertia[i], 0.0
+        else:
+            armature, damping = servo.armature[i], servo.damping[i]
         out.append(f'<body name="{body}" pos="{_f(*offsets[jname])}">')
         out.append(
             f'<joint name="{full}" axis="{_AXES[jname]}" '
             f'range="{_f(servo.q_min[i], servo.q_max[i])}" '
-            f'armature="{servo.armature[i]:.9g}" damping="{servo.damping[i]:.9g}"/>'
+            f'armature="{armature:.9g}" damping="{damping:.9g}"/>'
         )
         out.append(_inertial(link.mass, np.asarray(link.pos), ident))
         out.append(_box(f"{side}_{link.name}_geom", link, 1))
@@ -201,7 +218,13 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
     return out
 
 
-def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0, contact: str = "rigid") -> str:
+def build_mjcf(
+    desc: RobotDescription,
+    *,
+    floor_size: float = 20.0,
+    contact: str = "rigid",
+    drives: tuple[str, ...] | None = None,
+) -> str:
     """The MJCF XML string of a robot standing on a flat floor.
 
     The base is placed with straight legs and the soles on the floor; the simulator's
@@ -214,11 +237,23 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0, contact: str
             damped, as before issue 10) or ``"compliant"`` (sliding and torsional friction,
             elliptic cone, the robot's :class:`~bipedlab.robots.ContactParams`); see
             :mod:`bipedlab.robots._contact`.
+        drives: drive kind per leg joint (6, both legs alike), ``"ideal"`` or ``"geared"``;
+            ``None``: all ideal. A geared joint ``J`` gets a motor hinge ``J_motor`` in the
+            parent link (rotor inertia as its armature, viscous motor friction; the Coulomb
+            part is applied by the simulator's servo), a fixed tendon
+            ``J_gear`` (``q_motor - q``) with the gear's stiffness and damping, and a torque
+            actuator ``J_motor`` (the simulator's discrete PD writes its control); an ideal
+            joint keeps its ``position`` actuator ``J``.
 
     Returns:
         The MJCF document.
     """
     check_contact_model(contact)
+    kinds = ("ideal",) * 6 if drives is None else tuple(drives)
+    if len(kinds) != 6 or any(k not in DRIVE_KINDS for k in kinds):
+        raise ParameterError("drives", f"6 drive kinds from {list(DRIVE_KINDS)}", drives)
+    if "geared" in kinds and desc.drives is None:
+        raise ParameterError("drives", "ideal only (the robot has no DriveParams)", drives)
     leg, sv = desc.leg, desc.servo
     cone = _cone(contact)
     m_b, c_b, i_b = _combined_inertial(desc.body_links)
@@ -255,16 +290,37 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0, contact: str
     for lk in desc.body_links:
         lines.append(_box(f"{lk.name}_geom", lk, 1))
     for side in LEG_ORDER:
-        lines.extend(_leg_xml(desc, side))
-    lines += ["</body>", "</worldbody>", "<actuator>"]
+        lines.extend(_leg_xml(desc, side, kinds))
+    lines += ["</body>", "</worldbody>"]
+    if "geared" in kinds:
+        dv = desc.drives
+        assert dv is not None
+        lines.append("<tendon>")
+        for side in LEG_ORDER:
+            for i, jname in enumerate(LEG_JOINTS):
+                if kinds[i] == "geared":
+                    full = f"{side}_{jname}"
+                    lines.append(
+                        f'<fixed name="{full}_gear" stiffness="{dv.gear_stiffness[i]:.9g}" '
+                        f'damping="{dv.gear_damping[i]:.9g}" springlength="0">'
+                        f'<joint joint="{full}_motor" coef="1"/><joint joint="{full}" coef="-1"/>'
+                        "</fixed>"
+                    )
+        lines.append("</tendon>")
+    lines.append("<actuator>")
     for side in LEG_ORDER:
         for i, jname in enumerate(LEG_JOINTS):
             full = f"{side}_{jname}"
             lim = sv.torque_limit[i]
-            lines.append(
-                f'<position name="{full}" joint="{full}" kp="{sv.kp[i]:.9g}" kv="{sv.kd[i]:.9g}" '
-                f'forcerange="{_f(-lim, lim)}"/>'
-            )
+            if kinds[i] == "geared":
+                lines.append(
+                    f'<motor name="{full}_motor" joint="{full}_motor" ctrlrange="{_f(-lim, lim)}"/>'
+                )
+            else:
+                lines.append(
+                    f'<position name="{full}" joint="{full}" kp="{sv.kp[i]:.9g}" '
+                    f'kv="{sv.kd[i]:.9g}" forcerange="{_f(-lim, lim)}"/>'
+                )
     lines += ["</actuator>", "<sensor>"]
     if FootSensorKind(desc.foot_sensor) is FootSensorKind.FSR4:
         for side in LEG_ORDER:

@@ -15,6 +15,7 @@ small DC motors with harmonic drives.
 from __future__ import annotations
 
 from bipedlab.kinematics import LegGeometry
+from bipedlab.robots._contact import ContactParams
 from bipedlab.robots._description import (
     FootSensorKind,
     Link,
@@ -23,6 +24,7 @@ from bipedlab.robots._description import (
     ServoParams,
     SoleGeometry,
 )
+from bipedlab.robots._drives import DriveParams
 
 _BODY = (
     Link("pelvis", 0.60, (0.07, 0.11, 0.05), (0.0, 0.0, 0.015), (0.3, 0.3, 0.35, 1)),
@@ -52,6 +54,30 @@ _SERVO = ServoParams(
     q_max=(0.8, 0.6, 1.0, 2.4, 1.0, 0.6),
 )
 
+#: Geared drives (seed 000: "dc motors with harmonic drives for reduction gears", PD "in low
+#: level"); the sources of each number are in docs/robots.md. Gear: Harmonic Drive CSF size 11,
+#: ratio 1/50, low-torque stiffness K1 = 0.22e4 N m/rad (Harmonic Drive LLC CSF/CSG catalogue,
+#: table 42; the size is assumed from the 4-8 N m torque limits). Rotor inertia: the ideal
+#: servo's armature. Gear damping: 10 % of critical for the rotor on the locked gear (assumed).
+#: Output inertia 5e-4 kg m^2 (flexspline, bearing and flange; assumed, and it keeps the gear
+#: spring's mode against the 1.6e-4 kg m^2 foot within the 1 ms explicit step).
+_K_GEAR = 2200.0
+_DRIVES = DriveParams(
+    kind=("geared",) * 6,
+    gear_stiffness=(_K_GEAR,) * 6,
+    gear_damping=(round(2 * 0.1 * (_K_GEAR * 0.004) ** 0.5, 4),) * 6,
+    motor_inertia=(0.004,) * 6,
+    output_inertia=(0.0005,) * 6,
+    coulomb=(0.1,) * 6,
+    viscous=(0.05,) * 6,
+    stall_torque=(8.0, 12.0, 12.0, 16.0, 12.0, 12.0),
+    no_load_speed=(21.0,) * 6,
+    bandwidth_hz=(20.0,) * 6,
+    zeta=0.7,
+    servo_period=0.001,
+    delay_periods=1,
+)
+
 
 def description() -> RobotDescription:
     """The HanSaRam-VII description (seed 000; assumptions in ``docs/robots.md``)."""
@@ -70,5 +96,8 @@ def description() -> RobotDescription:
         physics_timestep=0.001,
         friction=1.0,
         nominal_knee=1.0,
+        drives=_DRIVES,
+        # sole contact: omega dt = 0.2 with the physics step, dampratio 0.5 (ContactParams)
+        contact=ContactParams(sole_timeconst_s=0.01, sole_dampratio=0.5),
         source="seed 000: 50 cm, 5.3 kg, 6-DOF legs, 4 FSRs per sole, 4 cm x 6 cm foot, 5 ms",
     )

@@ -15,6 +15,7 @@ it; bushing stiffness and damping; servo gains and torque limits; 5 ms control p
 from __future__ import annotations
 
 from bipedlab.kinematics import LegGeometry
+from bipedlab.robots._contact import ContactParams
 from bipedlab.robots._description import (
     Bushing,
     FootSensorKind,
@@ -24,6 +25,7 @@ from bipedlab.robots._description import (
     ServoParams,
     SoleGeometry,
 )
+from bipedlab.robots._drives import DriveParams
 
 # body structure 6.8 kg = pelvis 3.3 + upper structure 3.5; controller 7.0 kg (Table I)
 _BODY = (
@@ -53,6 +55,29 @@ _SERVO = ServoParams(
     q_max=(0.8, 0.6, 1.0, 2.4, 1.0, 0.6),
 )
 
+#: Geared drives (seed 001: "twelve servo drivers", a "local PD servo controller"; HRP-2's
+#: legs use harmonic drives). Gear: Harmonic Drive CSF ratio 1/50 low-torque stiffness K1,
+#: size 32 (5.4e4 N m/rad) for hip roll/pitch, knee and ankle pitch, size 25 (2.5e4 N m/rad)
+#: for hip yaw and ankle roll (Harmonic Drive LLC CSF/CSG catalogue, table 42; sizes assumed
+#: from the 100-300 N m torque limits). Rotor inertia: the ideal servo's armature. Gear
+#: damping: 10 % of critical for the rotor on the locked gear (assumed).
+_K_GEAR = (2.5e4, 5.4e4, 5.4e4, 5.4e4, 5.4e4, 2.5e4)
+_DRIVES = DriveParams(
+    kind=("geared",) * 6,
+    gear_stiffness=_K_GEAR,
+    gear_damping=tuple(round(2 * 0.1 * (k * 0.3) ** 0.5, 3) for k in _K_GEAR),
+    motor_inertia=(0.3,) * 6,
+    output_inertia=(0.0,) * 6,
+    coulomb=(2.0,) * 6,
+    viscous=(1.0,) * 6,
+    stall_torque=(200.0, 400.0, 400.0, 600.0, 400.0, 300.0),
+    no_load_speed=(8.0,) * 6,
+    bandwidth_hz=(20.0,) * 6,
+    zeta=0.7,
+    servo_period=0.001,
+    delay_periods=1,
+)
+
 
 def description() -> RobotDescription:
     """The HRP-2LR description (seed 001 Table I; assumptions in ``docs/robots.md``)."""
@@ -74,5 +99,10 @@ def description() -> RobotDescription:
         physics_timestep=0.0005,
         friction=1.0,
         nominal_knee=1.0,
+        drives=_DRIVES,
+        # sole contact: dampratio 0.5; time constant 20 ms (omega dt = 0.05): the floor acts
+        # on the 1 kg sole plate under the 2e5 N/m bushing, which kept oscillating (+-70 N
+        # standing) at 5 ms and +-1 N at 10 ms (see ContactParams)
+        contact=ContactParams(sole_timeconst_s=0.02, sole_dampratio=0.5),
         source="seed 001 Table I: 31.0 kg, 1.27 m, 300/300/93/120/170 mm, 8.6+7.0+6.8 kg",
     )

@@ -31,6 +31,7 @@ from bipedlab.control.filters import FirstOrderLowPass as _LowPass
 from bipedlab.kinematics import LEG_ORDER, matrix_to_rpy
 from bipedlab.robots import FootSensorKind, RobotDescription, build_mjcf, get_robot
 from bipedlab.robots._contact import check_contact_model
+from bipedlab.robots._drives import check_drive
 from bipedlab.sim._mj import mujoco
 from bipedlab.sim._types import Observation, TrueState
 
@@ -55,8 +56,12 @@ class SimOptions:
         friction: sole-floor friction coefficient of this run [-], in (0, 10], or ``None`` for
             the robot's :attr:`~bipedlab.robots.RobotDescription.friction`.
         contact: sole-floor contact model, ``"rigid"`` or ``"compliant"`` (see
-            :func:`bipedlab.robots.build_mjcf`), or ``None``: ``rigid`` (the contact before
-            issue 10).
+            :func:`bipedlab.robots.build_mjcf`), or ``None``: ``rigid`` with the ``ideal``
+            drive (the plant before issue 10), ``compliant`` otherwise.
+        drive: joint drives, ``"ideal"`` (default: the PD position servos of before issue 10,
+            so existing callers are unchanged), ``"geared"`` (every joint the robot's geared
+            drive, :class:`~bipedlab.robots.DriveParams`) or ``"robot"`` (each joint the kind
+            the robot description selects).
     """
 
     noise: bool = True
@@ -67,6 +72,7 @@ class SimOptions:
     physics_timestep: float | None = None
     friction: float | None = None
     contact: str | None = None
+    drive: str = "ideal"
 
     def __post_init__(self) -> None:
         if not isinstance(self.noise, bool):
@@ -85,11 +91,29 @@ class SimOptions:
             check_range("friction", self.friction, 0.0, 10.0, lo_open=True)
         if self.contact is not None:
             check_contact_model(self.contact)
+        check_drive(self.drive, allow_robot=True)
 
     @property
     def contact_model(self) -> str:
-        """The contact model this run uses (``contact``, or ``rigid`` when ``None``)."""
-        return "rigid" if self.contact is None else self.contact
+        """The contact model this run uses (``contact``; when ``None``, ``rigid`` for the
+        ideal drive and ``compliant`` otherwise)."""
+        if self.contact is not None:
+            return self.contact
+        return "rigid" if self.drive == "ideal" else "compliant"
+
+    def drive_kinds(self, robot: RobotDescription) -> tuple[str, ...]:
+        """Drive kind per leg joint (6) for ``robot``.
+
+        Raises:
+            ParameterError: ``geared``/``robot`` for a robot without drive parameters.
+        """
+        if self.drive == "ideal":
+            return ("ideal",) * 6
+        if robot.drives is None:
+            raise ParameterError(
+                "drive", f"'ideal' (robot {robot.name!r} has no DriveParams)", self.drive
+            )
+        return ("geared",) * 6 if self.drive == "geared" else tuple(robot.drives.kind)
 
 
 class Simulator:
@@ -121,9 +145,15 @@ class Simulator:
                 friction=o.friction or desc.friction,
             )
         self.robot = desc
-        self.xml = build_mjcf(desc, contact=o.contact_model)
+        self.drive_kinds = o.drive_kinds(desc)
+        self.xml = build_mjcf(desc, contact=o.contact_model, drives=self.drive_kinds)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
+        self._geared = None
+        if "geared" in self.drive_kinds:
+            from bipedlab.sim._drives import GearedServo
+
+            self._geared = GearedServo(self.model, desc, self.drive_kinds)
         self.control_period = desc.control_period
         self.substeps = desc.substeps
         self.dt = desc.physics_timestep
@@ -148,10 +178,17 @@ class Simulator:
         aid = [
             mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.robot.joint_names
         ]
-        if aid != sorted(aid) or aid[0] != 0:
-            self._act = np.array(aid)
-        else:
+        # joints with a position actuator (ideal drives); geared joints have none (-1)
+        self._ideal_idx = np.array([i for i, a in enumerate(aid) if a >= 0], dtype=int)
+        ideal = [a for a in aid if a >= 0]
+        if len(ideal) == 12 and ideal == sorted(ideal) and ideal[0] == 0:
             self._act = None  # actuators already in joint order: write ctrl directly
+        else:
+            self._act = np.array(ideal, dtype=int)
+        self._enc_qadr, self._enc_vadr = self._qadr, self._vadr
+        if self._geared is not None:
+            self._enc_qadr = self._geared.encoder_qadr(self._qadr)
+            self._enc_vadr = self._geared.encoder_vadr(self._vadr)
         self._base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
         self._sole_site = np.array(
             [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{s}_sole") for s in LEG_ORDER]
@@ -246,6 +283,9 @@ class Simulator:
                     lowest = min(lowest, v[2])
         d.qpos[2] -= lowest
         self._set_ctrl(q)
+        self._ref = q.copy()
+        if self._geared is not None:
+            self._geared.reset(d, q)
         self._pending: deque[tuple[int, np.ndarray]] = deque()
         self._step_count = 0
         mujoco.mj_forward(m, d)
@@ -266,8 +306,24 @@ class Simulator:
     def _set_ctrl(self, q: np.ndarray) -> None:
         if self._act is None:
             self.data.ctrl[:12] = q
-        else:
-            self.data.ctrl[self._act] = q
+        elif self._act.size:
+            self.data.ctrl[self._act] = q[self._ideal_idx]
+
+    def _step_geared(self, q_ref: np.ndarray) -> None:
+        """One control period with geared drives: the servo's discrete PD once per servo
+        period, the physics in between; references delayed by ``servo_delay_s`` as for the
+        ideal servos (taking effect at the first servo sample after they are due)."""
+        m, d, g = self.model, self.data, self._geared
+        assert g is not None
+        self._pending.append((self._step_count + self._delay_steps, q_ref.copy()))
+        k = self._step_count
+        for _ in range(self.substeps // g.steps_per_tick):
+            while self._pending and self._pending[0][0] <= k:
+                self._ref = self._pending.popleft()[1]
+                self._set_ctrl(self._ref)
+            g.tick(d, self._ref)
+            mujoco.mj_step(m, d, g.steps_per_tick)
+            k += g.steps_per_tick
 
     def step(self, q_ref: np.ndarray) -> Observation:
         """Advance one control period with joint references ``q_ref`` (12,) [rad].
@@ -277,7 +333,9 @@ class Simulator:
         """
         q_ref = np.asarray(q_ref, dtype=float)
         m, d, n = self.model, self.data, self.substeps
-        if self._delay_steps == 0:
+        if self._geared is not None:
+            self._step_geared(q_ref)
+        elif self._delay_steps == 0:
             self._set_ctrl(q_ref)
             mujoco.mj_step(m, d, n)
         else:
@@ -306,7 +364,7 @@ class Simulator:
         foot = self._raw_foot()
         acc = d.sensordata[self._s_acc]
         gyro = d.sensordata[self._s_gyro]
-        q = d.qpos[self._qadr]
+        q = d.qpos[self._enc_qadr]
         if self.options.noise:
             e = self._rng.standard_normal(self._std.shape[0]) * self._std
             nf = foot.shape[0]
@@ -326,7 +384,7 @@ class Simulator:
             torque = np.zeros((2, 3))
             torque[:, 0] = (fsr * xy[:, :, 1]).sum(axis=1)
             torque[:, 1] = -(fsr * xy[:, :, 0]).sum(axis=1)
-            return Observation(self.t, q, d.qvel[self._vadr], acc, gyro, force, torque, fsr=fsr)
+            return Observation(self.t, q, d.qvel[self._enc_vadr], acc, gyro, force, torque, fsr=fsr)
         ft = foot.reshape(2, 6)
         # MuJoCo's force/torque sensors give the wrench the sole plate (child) exerts on the
         # ankle (parent) side... expressed in the sole-plate site frame; rotate into the foot
@@ -341,7 +399,15 @@ class Simulator:
         torque[:, 0] -= dz * f[:, 1]
         torque[:, 1] += dz * f[:, 0]
         return Observation(
-            self.t, q, d.qvel[self._vadr], acc, gyro, f.copy(), torque, ft_force=f, ft_torque=tau
+            self.t,
+            q,
+            d.qvel[self._enc_vadr],
+            acc,
+            gyro,
+            f.copy(),
+            torque,
+            ft_force=f,
+            ft_torque=tau,
         )
 
     @property

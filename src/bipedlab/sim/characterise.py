@@ -41,7 +41,7 @@ SLIP_SPEED = 5e-3
 TURN_RATE = 0.1
 
 #: Height of the sole above the floor that counts as airborne when counting bounces [m].
-BOUNCE_CLEARANCE = 1e-4
+BOUNCE_CLEARANCE = 1e-5
 
 
 def _sole_model(
@@ -263,3 +263,138 @@ def torsional_limit(
         if abs(d.qvel[5]) > TURN_RATE:
             return float(d.xfrc_applied[1, 5])
     raise ParameterError("friction", "a sole that turns below 3 mu m g r", 0)
+
+
+# ---------------------------------------------------------------------- joint step responses
+#: Leg joint types, in :data:`bipedlab.kinematics.LEG_JOINTS` order.
+JOINT_TYPES = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
+
+
+def _fixed_base_model(desc: RobotDescription, drive: str) -> tuple[mujoco.MjModel, tuple]:
+    """The robot hung 1 m above the floor with its base welded to the world."""
+    from bipedlab.robots import build_mjcf
+
+    kinds = ("ideal",) * 6 if drive == "ideal" else ("geared",) * 6
+    xml = build_mjcf(desc, contact="rigid", drives=kinds).replace('<freejoint name="root"/>', "")
+    xml = xml.replace('<body name="base" pos="', '<body name="base" pos="0 0 1" oldpos="', 1)
+    xml = xml.replace(' oldpos="' + xml.split(' oldpos="', 1)[1].split('"', 1)[0] + '"', "", 1)
+    return mujoco.MjModel.from_xml_string(xml), kinds
+
+
+@dataclass(frozen=True)
+class StepResponse:
+    """Position step response of one joint (the others held), fixed base, straight legs.
+
+    Attributes:
+        joint: joint type; drive: ``"ideal"`` or ``"geared"``.
+        amplitude: step size [rad].
+        t: time [s]; q: joint angle minus its start [rad] (the link side).
+        rise_time_s: 10 % to 90 % of the final value [s] (NaN if not reached).
+        overshoot: peak beyond the final value / step [-].
+        bandwidth_hz: -3 dB frequency of the closed loop from the step response's
+            transform [Hz] (NaN if the response does not drop below -3 dB within 200 Hz).
+    """
+
+    joint: str
+    drive: str
+    amplitude: float
+    t: np.ndarray
+    q: np.ndarray
+    rise_time_s: float
+    overshoot: float
+    bandwidth_hz: float
+
+
+def _bandwidth(t: np.ndarray, y: np.ndarray, fmax: float = 200.0) -> float:
+    """-3 dB frequency of the system whose unit step response is ``y(t)`` (uniform ``t``,
+    settled at the end): ``H(f) = sum(dy e^{-j 2 pi f t})``."""
+    dy = np.diff(np.concatenate([[0.0], y]))
+    tt = t - t[0]
+    freqs = np.linspace(0.1, fmax, 4000)
+    h = np.abs(np.exp(-2j * np.pi * np.outer(freqs, tt)) @ dy)
+    below = np.nonzero(h < 1 / np.sqrt(2))[0]
+    if below.size == 0:
+        return float("nan")
+    k = below[0]
+    if k == 0:
+        return float(freqs[0])
+    f0, f1, h0, h1 = freqs[k - 1], freqs[k], h[k - 1], h[k]
+    return float(f0 + (h0 - 1 / np.sqrt(2)) * (f1 - f0) / (h0 - h1))
+
+
+def joint_step(
+    robot: str | RobotDescription,
+    joint: str,
+    *,
+    drive: str = "ideal",
+    amplitude: float = 0.02,
+    duration: float = 0.5,
+) -> StepResponse:
+    """Step the left leg's ``joint`` reference by ``amplitude`` [rad] with the robot hung in
+    the air (base welded, straight legs, every other joint held by its servo).
+
+    Args:
+        robot: robot name or description.
+        joint: one of :data:`JOINT_TYPES`.
+        drive: ``"ideal"`` or ``"geared"``.
+        amplitude: step [rad], small enough that no torque limit is reached.
+        duration: simulated time [s].
+    """
+    from bipedlab.robots._drives import check_drive
+
+    desc = get_robot(robot)
+    check_drive(drive)
+    if joint not in JOINT_TYPES:
+        raise ParameterError("joint", f"one of {list(JOINT_TYPES)}", joint)
+    model, kinds = _fixed_base_model(desc, drive)
+    d = mujoco.MjData(model)
+    names = desc.joint_names
+    jid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in names]
+    qadr = np.array([model.jnt_qposadr[j] for j in jid])
+    idx = JOINT_TYPES.index(joint)
+    q0 = np.zeros(12)
+    d.qpos[qadr] = q0
+    ref = q0.copy()
+    ref[idx] += amplitude
+    dt = model.opt.timestep
+    n = int(round(duration / dt))
+    t, q = np.zeros(n), np.zeros(n)
+    if drive == "ideal":
+        aid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, nm) for nm in names]
+        d.ctrl[aid] = ref
+        for k in range(n):
+            mujoco.mj_step(model, d)
+            t[k], q[k] = d.time, d.qpos[qadr[idx]]
+    else:
+        from bipedlab.sim._drives import GearedServo
+
+        g = GearedServo(model, desc, kinds)
+        g.reset(d, q0)
+        k = 0
+        while k < n:
+            g.tick(d, ref)
+            for _ in range(g.steps_per_tick):
+                if k < n:
+                    mujoco.mj_step(model, d)
+                    t[k], q[k] = d.time, d.qpos[qadr[idx]]
+                    k += 1
+    t = np.concatenate([[0.0], t])
+    q = np.concatenate([[0.0], q]) - q0[idx]
+    final = q[-max(1, n // 10) :].mean()
+    y = q / final if abs(final) > 1e-12 else q * np.nan
+    try:
+        t10 = t[np.nonzero(y >= 0.1)[0][0]]
+        t90 = t[np.nonzero(y >= 0.9)[0][0]]
+        rise = float(t90 - t10)
+    except IndexError:
+        rise = float("nan")
+    return StepResponse(
+        joint=joint,
+        drive=drive,
+        amplitude=float(amplitude),
+        t=t,
+        q=q,
+        rise_time_s=rise,
+        overshoot=float(max(0.0, y.max() - 1.0)),
+        bandwidth_hz=_bandwidth(t, y),
+    )

@@ -1,0 +1,151 @@
+"""The geared drive in MuJoCo: two-mass mechanics as MuJoCo elements, the servo in numpy.
+
+Mechanics (written by :func:`bipedlab.robots.build_mjcf`): a motor hinge ``J_motor`` per
+geared joint (the rotor's reflected inertia as its armature, viscous friction as joint
+damping), a
+fixed tendon ``J_gear = q_motor - q`` with the gear's stiffness and damping, a torque actuator
+``J_motor``. These run inside ``mj_step`` and the damping is integrated implicitly
+(``implicitfast``).
+
+Servo (:class:`GearedServo`, called once per servo period by the simulator): the discrete PD
+on the sampled motor angle, the transport delay, the current limit and the voltage (back-EMF)
+limit, and the motor's Coulomb friction (regularised below :data:`W_EPS`, applied for the
+period through ``qfrc_applied``). MuJoCo has no element for a sampled controller, a pure delay or a speed-dependent torque
+limit, so this part is a per-servo-period callback: one vectorised numpy evaluation for all
+geared joints, then ``mj_step`` for the physics steps of one servo period
+(``benchmarks/bench_walk.py`` measures its cost against a MuJoCo ``position`` actuator on the
+motor hinge, the all-elements variant without delay, sampling or voltage limit).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from bipedlab.kinematics import LEG_JOINTS, LEG_ORDER
+from bipedlab.robots import RobotDescription, distal_inertia
+from bipedlab.sim._mj import mujoco
+
+__all__ = ["GearedServo"]
+
+#: Speed below which the motor's Coulomb friction is regularised (linear) [rad/s]: friction is
+#: applied per servo period (``-c tanh(w / W_EPS)``), an explicit force, which is stable for
+#: ``(c / W_EPS) T / J < 2`` (hansaram7: c 0.1 N m, J 0.004 kg m^2, T 1 ms: W_EPS > 0.0125).
+#: MuJoCo's exact ``frictionloss`` constraint doubled the cost of a physics step instead.
+W_EPS = 0.05
+
+
+@nb.njit(cache=True)
+def _tick(qpos, qvel, ctrl, qfrc, qadr, vadr, act, ref, kp, kd, prev, lim, stall, w0, line, head,
+          period, coulomb):  # fmt: skip
+    """The servo period of :meth:`GearedServo.tick`, all joints in one compiled loop."""
+    n = qadr.shape[0]
+    delay = line.shape[0]
+    for i in range(n):
+        qm = qpos[qadr[i]]
+        tau = kp[i] * (ref[i] - qm) - kd[i] * (qm - prev[i]) / period
+        prev[i] = qm
+        tau = min(max(tau, -lim[i]), lim[i])
+        if delay > 0:
+            out = line[head, i]
+            line[head, i] = tau
+            tau = out
+        w = qvel[vadr[i]]
+        x = w / w0[i]
+        tau = min(max(tau, -stall[i] * (1.0 + x)), stall[i] * (1.0 - x))
+        ctrl[act[i]] = tau
+        qfrc[vadr[i]] = -coulomb[i] * np.tanh(w / W_EPS)
+    return (head + 1) % delay if delay > 0 else 0
+
+
+class GearedServo:
+    """The discrete motor-side PD servos of a robot's geared joints.
+
+    Args:
+        model: the compiled model (with the ``J_motor`` hinges and actuators).
+        robot: the description (drive parameters, torque limits).
+        kinds: drive kind per leg joint (6, both legs alike).
+
+    Attributes:
+        index: positions of the geared joints in the 12-vector of joint references.
+        kp, kd: motor-side PD gains per geared joint [N m/rad], [N m s/rad].
+        period: servo period [s]; steps_per_tick: physics steps per servo period.
+    """
+
+    def __init__(self, model: mujoco.MjModel, robot: RobotDescription, kinds: tuple[str, ...]):
+        dv = robot.drives
+        assert dv is not None
+        sel = [i for i, k in enumerate(kinds) if k == "geared"]
+        self.index = np.array([li * 6 + i for li in range(len(LEG_ORDER)) for i in sel])
+        names = [f"{s}_{LEG_JOINTS[i]}" for s in LEG_ORDER for i in sel]
+        jid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n + "_motor") for n in names]
+        self.qadr = np.array([model.jnt_qposadr[j] for j in jid])
+        self.vadr = np.array([model.jnt_dofadr[j] for j in jid])
+        self.act = np.array(
+            [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n + "_motor") for n in names]
+        )
+        kp, kd = dv.gains(distal_inertia(robot))
+        rep = len(LEG_ORDER)
+        self.kp = np.tile(kp[sel], rep)
+        self.kd = np.tile(kd[sel], rep)
+        self.limit = np.tile(np.asarray(robot.servo.torque_limit)[sel], rep)
+        self.stall = np.tile(np.asarray(dv.stall_torque)[sel], rep)
+        self.w0 = np.tile(np.asarray(dv.no_load_speed)[sel], rep)
+        self.period = dv.servo_period
+        self.steps_per_tick = int(round(dv.servo_period / model.opt.timestep))
+        self.delay = dv.delay_periods
+        self.coulomb = np.tile(np.asarray(dv.coulomb)[sel], rep)
+        self._prev = np.zeros(len(names))
+        self._line = np.zeros((self.delay, len(names)))
+        self._head = 0
+
+    def reset(self, data: mujoco.MjData, q: np.ndarray) -> None:
+        """Put the motors at the joint angles ``q`` (12) [rad] (gears unloaded), clear the
+        servo's memory (previous sample, delayed torques: zero)."""
+        qm = np.asarray(q, float)[self.index]
+        data.qpos[self.qadr] = qm
+        data.qvel[self.vadr] = 0.0
+        data.ctrl[self.act] = 0.0
+        data.qfrc_applied[self.vadr] = 0.0
+        self._prev = qm.copy()
+        self._line[:] = 0.0
+        self._head = 0
+
+    def tick(self, data: mujoco.MjData, q_ref: np.ndarray) -> None:
+        """One servo period: sample the motor angles, compute the PD torque (current-limited),
+        push it into the delay line and apply the one that comes out, voltage-limited at the
+        motor's present speed (``ctrl`` of the motor actuators); the motor's Coulomb friction
+        for this period goes to ``qfrc_applied``."""
+        self._head = _tick(
+            data.qpos,
+            data.qvel,
+            data.ctrl,
+            data.qfrc_applied,
+            self.qadr,
+            self.vadr,
+            self.act,
+            q_ref[self.index],
+            self.kp,
+            self.kd,
+            self._prev,
+            self.limit,
+            self.stall,
+            self.w0,
+            self._line,
+            self._head,
+            self.period,
+            self.coulomb,
+        )
+
+    def encoder_qadr(self, qadr: np.ndarray) -> np.ndarray:
+        """``qadr`` (12 joint qpos addresses) with the geared joints' motor hinges instead:
+        the encoders of a geared joint sit on the motor."""
+        out = np.array(qadr).copy()
+        out[self.index] = self.qadr
+        return out
+
+    def encoder_vadr(self, vadr: np.ndarray) -> np.ndarray:
+        """As :meth:`encoder_qadr` for the velocity addresses."""
+        out = np.array(vadr).copy()
+        out[self.index] = self.vadr
+        return out
