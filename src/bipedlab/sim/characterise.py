@@ -398,3 +398,213 @@ def joint_step(
         overshoot=float(max(0.0, y.max() - 1.0)),
         bandwidth_hz=_bandwidth(t, y),
     )
+
+
+# ---------------------------------------------------------------------- the body on its legs
+@dataclass(frozen=True)
+class BodyResponse:
+    """Vertical response of the standing robot to a downward kick on its body.
+
+    Attributes:
+        impulse_Ns: the kick [N s] (applied over one control period).
+        freq_hz: natural frequency of the vertical mode [Hz] (from a second-order fit).
+        damping_ratio: its damping ratio [-] (> 1: overdamped).
+        t: time after the kick [s]; z: body height minus its standing height [m].
+    """
+
+    impulse_Ns: float
+    freq_hz: float
+    damping_ratio: float
+    t: np.ndarray
+    z: np.ndarray
+
+
+def _second_order_fit(z: np.ndarray, dt: float) -> tuple[float, float]:
+    """Natural frequency [Hz] and damping ratio of ``z_k = a1 z_k-1 + a2 z_k-2 + c`` fitted
+    by least squares to a free response sampled every ``dt``: the poles of
+    ``p^2 - a1 p - a2`` mapped to ``s = ln(p) / dt``."""
+    x = np.column_stack([z[1:-1], z[:-2], np.ones(len(z) - 2)])
+    a1, a2, _ = np.linalg.lstsq(x, z[2:], rcond=None)[0]
+    p = np.roots([1.0, -a1, -a2]).astype(complex)
+    s = np.log(p) / dt
+    if abs(s[0].imag) > 1e-9:
+        wn = abs(s[0])
+        zeta = -s[0].real / wn
+    else:
+        s1, s2 = s.real
+        wn = np.sqrt(s1 * s2) if s1 * s2 > 0 else float("nan")
+        zeta = -(s1 + s2) / (2 * wn)
+    return float(wn / (2 * np.pi)), float(zeta)
+
+
+def body_vertical_response(
+    robot: str | RobotDescription,
+    *,
+    drive: str = "ideal",
+    delta_v: float = 0.05,
+    duration: float = 1.0,
+) -> BodyResponse:
+    """Kick the standing robot's body downward (impulse ``delta_v`` x its mass, over one
+    control period) with the servos holding the standing posture, and fit a second-order
+    mode to the body's vertical motion.
+
+    Args:
+        robot: robot name or description.
+        drive: ``"ideal"`` or ``"geared"`` (the contact follows it, as in
+            :class:`~bipedlab.sim.SimOptions`).
+        delta_v: speed the kick would give the whole robot [m/s], > 0.
+        duration: recorded time after the kick [s].
+    """
+    from bipedlab.sim._simulator import SimOptions, Simulator
+
+    check_range("delta_v", delta_v, 0.0, 1.0, lo_open=True, unit="m/s")
+    sim = Simulator(robot, SimOptions(noise=False, drive=drive))
+    sim.reset(settle_s=1.0)
+    q = sim.robot.standing_joint_angles()
+    z0 = sim.true_state().base_pos[2]
+    impulse = delta_v * sim.mass
+    b = sim._base
+    sim.data.xfrc_applied[b, 2] = -impulse / sim.control_period
+    sim.step(q)
+    sim.data.xfrc_applied[b, 2] = 0.0
+    n = int(round(duration / sim.control_period))
+    z = np.zeros(n)
+    for k in range(n):
+        sim.step(q)
+        z[k] = sim.true_state().base_pos[2] - z0
+    t = (np.arange(n) + 1) * sim.control_period
+    f, zeta = _second_order_fit(z, sim.control_period)
+    return BodyResponse(float(impulse), f, zeta, t, z)
+
+
+def leg_stiffness(
+    robot: str | RobotDescription, *, drive: str = "ideal", load: float = 0.2
+) -> float:
+    """Static vertical stiffness of the standing robot [N/m]: an extra downward force of
+    ``load`` x its weight on the body, settled for 1 s, over the body's sinking.
+
+    Args:
+        robot: robot name or description.
+        drive: ``"ideal"`` or ``"geared"``.
+        load: extra force / weight [-], in (0, 1].
+    """
+    from bipedlab.sim._simulator import SimOptions, Simulator
+
+    check_range("load", load, 0.0, 1.0, lo_open=True)
+    sim = Simulator(robot, SimOptions(noise=False, drive=drive))
+    sim.reset(settle_s=1.0)
+    q = sim.robot.standing_joint_angles()
+    z0 = sim.true_state().base_pos[2]
+    f = load * sim.mass * _G
+    sim.data.xfrc_applied[sim._base, 2] = -f
+    for _ in range(int(round(1.5 / sim.control_period))):
+        sim.step(q)
+    dz = z0 - sim.true_state().base_pos[2]
+    return float(f / dz) if dz > 0 else float("inf")
+
+
+# ---------------------------------------------------------------------- the report
+#: Drop heights of the sole drop test [m].
+DROP_HEIGHTS = (0.005, 0.01, 0.02)
+
+
+def characterise(robot: str | RobotDescription, *, drive: str = "ideal") -> dict:
+    """All measurements of ``bipedlab robots characterise`` as a JSON-ready dict (plus the
+    raw curves under ``"_curves"``, for the figures).
+
+    The contact model follows the drive (``rigid`` with ``ideal``, ``compliant`` with
+    ``geared``), as in :class:`~bipedlab.sim.SimOptions`.
+    """
+    from bipedlab.robots._drives import check_drive
+
+    check_drive(drive)
+    desc = get_robot(robot)
+    contact = "rigid" if drive == "ideal" else "compliant"
+    steps = {j: joint_step(desc, j, drive=drive) for j in JOINT_TYPES}
+    body = body_vertical_response(desc, drive=drive)
+    drops = {h: sole_drop(desc, h, contact=contact) for h in DROP_HEIGHTS}
+
+    def key(h: float) -> str:
+        return f"{1000 * h:g}mm"
+
+    out = {
+        "robot": desc.name,
+        "drive": drive,
+        "contact": contact,
+        "friction_mu": desc.friction,
+        "joint_bandwidth_hz": {j: round(s.bandwidth_hz, 3) for j, s in steps.items()},
+        "joint_rise_time_s": {j: round(s.rise_time_s, 5) for j, s in steps.items()},
+        "joint_overshoot": {j: round(s.overshoot, 4) for j, s in steps.items()},
+        "body_vertical_freq_hz": round(body.freq_hz, 3),
+        "body_vertical_damping_ratio": round(body.damping_ratio, 4),
+        "body_kick_Ns": round(body.impulse_Ns, 4),
+        "leg_stiffness_N_per_m": round(leg_stiffness(desc, drive=drive), 1),
+        "drop_restitution": {key(h): round(r.restitution, 4) for h, r in drops.items()},
+        "drop_peak_force_N": {key(h): round(r.peak_force_N, 2) for h, r in drops.items()},
+        "drop_peak_force_per_weight": {
+            key(h): round(r.peak_force_N / (desc.mass * _G), 3) for h, r in drops.items()
+        },
+        "drop_bounces": {key(h): r.bounces for h, r in drops.items()},
+        "friction_slip_ratio": round(slip_onset(desc, contact=contact), 4),
+        "torsional_limit_Nm": round(torsional_limit(desc, contact=contact), 4),
+        "_curves": {"steps": steps, "body": body, "drops": drops},
+    }
+    return out
+
+
+def write_figures(result: dict, out_dir: str) -> list[str]:
+    """Write ``steps.png``, ``body.png`` and ``drop.png`` for a :func:`characterise` result
+    into ``out_dir``; returns the paths."""
+    import os
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(out_dir, exist_ok=True)
+    cur = result["_curves"]
+    title = f"{result['robot']}, {result['drive']} drive"
+    paths = []
+    fig, axes = plt.subplots(2, 3, figsize=(10, 5.5), sharex=True)
+    for ax, (j, s) in zip(axes.flat, cur["steps"].items(), strict=True):
+        ax.plot(1000 * s.t, s.q / s.amplitude)
+        ax.axhline(1.0, color="0.6", lw=0.8)
+        ax.set_title(f"{j}: {s.bandwidth_hz:.1f} Hz, os {100 * s.overshoot:.0f} %", fontsize=9)
+        ax.set_xlim(0, 200)
+    for ax in axes[1]:
+        ax.set_xlabel("t [ms]")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("q / step [-]")
+    fig.suptitle(f"{title}: joint position steps (base fixed, leg straight)")
+    fig.tight_layout()
+    paths.append(os.path.join(out_dir, "steps.png"))
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    b = cur["body"]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(b.t, 1000 * b.z)
+    ax.set_xlabel("t after the kick [s]")
+    ax.set_ylabel("body height change [mm]")
+    ax.set_title(
+        f"{title}: {b.impulse_Ns:.2f} N s kick, {b.freq_hz:.1f} Hz, zeta {b.damping_ratio:.2f}",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    paths.append(os.path.join(out_dir, "body.png"))
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
+    for h, r in cur["drops"].items():
+        a1.plot(r.t, 1000 * r.z, label=f"{1000 * h:g} mm: e = {r.restitution:.2f}")
+        a2.plot(r.t, r.force)
+    a1.set_ylabel("sole height [mm]")
+    a1.legend(fontsize=8)
+    a2.set_ylabel("normal force [N]")
+    a2.set_xlabel("t [s]")
+    a1.set_title(f"{title}: sole drop ({result['contact']} contact)", fontsize=9)
+    fig.tight_layout()
+    paths.append(os.path.join(out_dir, "drop.png"))
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    return paths
