@@ -8,6 +8,13 @@ same as (c) with the walker's feedback off (open-loop pattern playback, precompu
 of the stabiliser and its per-tick IK), and the ratios. Target (issue 3): the closed loop
 >= 10x real time. Timings on a shared machine are noisy; the best of ``--repeat`` runs is
 reported.
+
+Geared drives (issue 10, ``--geared``): (e) the closed loop + log with ``drive="geared"``
+(two-mass drives, the discrete PD servo as a numba callback once per servo period, compliant
+contact), (f) bare ``mj_step`` of the geared model, and (g) the same closed loop with the PD
+moved into MuJoCo instead: ``position`` actuators on the motor hinges, one ``mj_step`` call per
+control tick (no sampling, no delay, no voltage limit: lower fidelity), to show what the
+callback costs. Target (issue 10): (e) >= 10x real time.
 """
 
 from __future__ import annotations
@@ -55,13 +62,79 @@ def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
     return best
 
 
+def _elements_only(sim: Simulator) -> None:
+    """Turn the geared simulator's servo callback into MuJoCo ``position`` actuators on the
+    motor hinges (the same kp, kd and torque limit), stepped once per control tick."""
+    g = sim._geared
+    m = sim.model
+    for k, a in enumerate(g.act):
+        m.actuator_gainprm[a, 0] = g.kp[k]
+        m.actuator_biastype[a] = mujoco.mjtBias.mjBIAS_AFFINE
+        m.actuator_biasprm[a, :3] = (0.0, -g.kp[k], -g.kd[k])
+        m.actuator_ctrlrange[a] = (-10.0, 10.0)
+        m.actuator_forcelimited[a] = 1
+        m.actuator_forcerange[a] = (-g.limit[k], g.limit[k])
+
+    def tick(d, q_ref, g=g):
+        d.ctrl[g.act] = q_ref[g.index]
+
+    g.tick = tick
+    g.steps_per_tick = sim.substeps
+
+
+def bench_geared(robot: str, steps: int, repeat: int) -> dict[str, float]:
+    best = {"geared_bare": 0.0, "geared_log": 0.0, "elements_log": 0.0, "ideal_bare": 0.0}
+    sims = {
+        "geared_log": Simulator(robot, SimOptions(noise=True, drive="geared")),
+        "elements_log": Simulator(robot, SimOptions(noise=True, drive="geared")),
+    }
+    _elements_only(sims["elements_log"])
+    ideal = Simulator(robot, SimOptions(noise=True))
+    sim = sims["geared_log"]
+    plan, swing = gait_for(sim.robot, steps)
+    pat = preview_pattern(plan, pattern_com_height(sim.robot), sim.control_period, swing=swing)
+    ctl = WalkingController(sim.robot, pat)
+    n = len(pat.t)
+    sim_time = n * sim.control_period
+    for _ in range(repeat):
+        for key, s in (("ideal_bare", ideal), ("geared_bare", sim)):
+            s.reset(ctl.q_initial, base_xy=ctl.initial_base_xy)
+            t = time.perf_counter()
+            mujoco.mj_step(s.model, s.data, n * s.substeps)
+            best[key] = max(best[key], sim_time / (time.perf_counter() - t))
+        for key, s in sims.items():
+            obs = s.reset(ctl.q_initial, base_xy=ctl.initial_base_xy)
+            ctl.reset()
+            # the elements-only variant may fall (it has no servo delay and another
+            # damping): time it over the same ticks anyway
+            res = run_closed_loop(s, ctl, n, log=True, observation=obs, stop_on_fall=False)
+            if key == "geared_log":
+                assert not s.fell(), f"{key}: fell"
+            else:
+                best["elements_fell"] = float(s.fell())
+            best[key] = max(best[key], res.realtime_factor)
+    return best
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--robot", action="append", help="robot(s) (default: both)")
     ap.add_argument("--steps", type=int, default=6)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--geared", action="store_true", help="the geared-drive lines only")
     a = ap.parse_args()
     for robot in a.robot or ["hansaram7", "hrp2lr"]:
+        g = bench_geared(robot, a.steps, a.repeat)
+        print(
+            f"{robot} geared: closed loop + log {g['geared_log']:.1f}x real time "
+            f"(bare MuJoCo, ideal model {g['ideal_bare']:.1f}x: cost "
+            f"{g['ideal_bare'] / g['geared_log']:.2f}x bare; geared model bare "
+            f"{g['geared_bare']:.1f}x) | PD as MuJoCo position actuators instead of the "
+            f"servo callback: {g['elements_log']:.1f}x"
+            f"{' (fell)' if g.get('elements_fell') else ''}"
+        )
+        if a.geared:
+            continue
         r = bench(robot, a.steps, a.repeat)
         print(
             f"{robot}: bare MuJoCo {r['bare']:.1f}x real time | closed loop {r['loop']:.1f}x "
