@@ -36,25 +36,27 @@ W_EPS = 0.05
 
 
 @nb.njit(cache=True)
-def _tick(qpos, qvel, ctrl, qfrc, qadr, vadr, act, ref, kp, kd, prev, lim, stall, w0, line, head,
-          period, coulomb):  # fmt: skip
-    """The servo period of :meth:`GearedServo.tick`, all joints in one compiled loop."""
-    n = qadr.shape[0]
+def _tick(qpos, qvel, ctrl, qfrc, q_ref, idx, prm, prev, line, head, period):  # fmt: skip
+    """The servo period of :meth:`GearedServo.tick`, all joints in one compiled loop.
+
+    ``idx`` rows: qpos address, dof address, actuator, position in ``q_ref``; ``prm`` rows:
+    kp, kd, current limit, stall torque, no-load speed, Coulomb friction."""
+    n = idx.shape[1]
     delay = line.shape[0]
     for i in range(n):
-        qm = qpos[qadr[i]]
-        tau = kp[i] * (ref[i] - qm) - kd[i] * (qm - prev[i]) / period
+        qm = qpos[idx[0, i]]
+        tau = prm[0, i] * (q_ref[idx[3, i]] - qm) - prm[1, i] * (qm - prev[i]) / period
         prev[i] = qm
-        tau = min(max(tau, -lim[i]), lim[i])
+        tau = min(max(tau, -prm[2, i]), prm[2, i])
         if delay > 0:
             out = line[head, i]
             line[head, i] = tau
             tau = out
-        w = qvel[vadr[i]]
-        x = w / w0[i]
-        tau = min(max(tau, -stall[i] * (1.0 + x)), stall[i] * (1.0 - x))
-        ctrl[act[i]] = tau
-        qfrc[vadr[i]] = -coulomb[i] * np.tanh(w / W_EPS)
+        w = qvel[idx[1, i]]
+        x = w / prm[4, i]
+        tau = min(max(tau, -prm[3, i] * (1.0 + x)), prm[3, i] * (1.0 - x))
+        ctrl[idx[2, i]] = tau
+        qfrc[idx[1, i]] = -prm[5, i] * np.tanh(w / W_EPS)
     return (head + 1) % delay if delay > 0 else 0
 
 
@@ -98,6 +100,8 @@ class GearedServo:
         self._prev = np.zeros(len(names))
         self._line = np.zeros((self.delay, len(names)))
         self._head = 0
+        self._idx = np.array([self.qadr, self.vadr, self.act, self.index], dtype=np.int64)
+        self._prm = np.array([self.kp, self.kd, self.limit, self.stall, self.w0, self.coulomb])
 
     def reset(self, data: mujoco.MjData, q: np.ndarray) -> None:
         """Put the motors at the joint angles ``q`` (12) [rad] (gears unloaded), clear the
@@ -121,20 +125,13 @@ class GearedServo:
             data.qvel,
             data.ctrl,
             data.qfrc_applied,
-            self.qadr,
-            self.vadr,
-            self.act,
-            q_ref[self.index],
-            self.kp,
-            self.kd,
+            q_ref,
+            self._idx,
+            self._prm,
             self._prev,
-            self.limit,
-            self.stall,
-            self.w0,
             self._line,
             self._head,
             self.period,
-            self.coulomb,
         )
 
     def encoder_qadr(self, qadr: np.ndarray) -> np.ndarray:
