@@ -19,6 +19,7 @@ from bipedlab.robots._contact import (
 from bipedlab.robots._description import (
     Bushing,
     FootSensorKind,
+    FsrParams,
     Link,
     RobotDescription,
     SensorNoise,
@@ -39,6 +40,7 @@ __all__ = [
     "restitution_of_damping_ratio",
     "Bushing",
     "FootSensorKind",
+    "FsrParams",
     "Link",
     "RobotDescription",
     "SensorNoise",

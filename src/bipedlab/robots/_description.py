@@ -27,6 +27,7 @@ from bipedlab.robots._drives import DriveParams
 __all__ = [
     "Bushing",
     "FootSensorKind",
+    "FsrParams",
     "Link",
     "RobotDescription",
     "SensorNoise",
@@ -226,6 +227,42 @@ class ServoParams:
 
 
 @dataclass(frozen=True)
+class FsrParams:
+    """Force-sensing resistors as sensors rather than ideal load cells (FSR4 feet; optional:
+    ``RobotDescription.fsr = None`` keeps ideal corner sensors).
+
+    The sole is a rigid plate resting on four FSRs at the corners of a rectangle ``inset_m``
+    inside the sole outline; MuJoCo's box contact puts the floor forces at the sole corners,
+    and each corner force is shared by the FSRs as a rigid plate on four equal supports shares
+    it (least-norm distribution: total force and moments kept, so the CoP from the FSRs is the
+    true CoP while it lies inside their rectangle; an FSR cannot pull, so beyond it they
+    clip). Each FSR then reads ``R (f / R)^exponent`` (non-linear), through a play
+    (backlash) hysteresis of half-width ``hysteresis_N``, saturated at ``saturation_N``.
+
+    Attributes:
+        inset_m: distance of the FSRs inside the sole edges [m], >= 0 (0: at the corners).
+        exponent: exponent of the force-reading law [-], in (0, 3] (1: linear).
+        reference_N: force at which the reading equals the force [N], > 0.
+        hysteresis_N: half-width of the play hysteresis [N], >= 0.
+        saturation_N: largest reading [N], > 0, or ``None`` (no saturation).
+    """
+
+    inset_m: float = 0.0
+    exponent: float = 1.0
+    reference_N: float = 10.0
+    hysteresis_N: float = 0.0
+    saturation_N: float | None = None
+
+    def __post_init__(self) -> None:
+        check_range("inset_m", self.inset_m, 0.0, 0.1, unit="m")
+        check_range("exponent", self.exponent, 0.0, 3.0, lo_open=True)
+        check_range("reference_N", self.reference_N, 0.0, lo_open=True, unit="N")
+        check_range("hysteresis_N", self.hysteresis_N, 0.0, unit="N")
+        if self.saturation_N is not None:
+            check_range("saturation_N", self.saturation_N, 0.0, lo_open=True, unit="N")
+
+
+@dataclass(frozen=True)
 class SensorNoise:
     """Standard deviations of white Gaussian sensor noise (applied when the simulator's
     ``noise`` option is on), plus the low-pass time constant the foot sensors are read through.
@@ -295,6 +332,8 @@ class RobotDescription:
             with the ``compliant`` contact model.
         drives: the joint drives (:class:`~bipedlab.robots.DriveParams`: per-joint kind and
             the geared drive's parameters), or ``None`` (ideal servos only).
+        fsr: FSR positions and response (:class:`FsrParams`, FSR4 feet), or ``None``: ideal
+            sensors at the sole corners.
         nominal_knee: knee angle of the standing posture [rad], >= 0.
         source: citation of the numbers used.
     """
@@ -319,6 +358,7 @@ class RobotDescription:
     source: str = ""
     contact: ContactParams = field(default_factory=ContactParams)
     drives: DriveParams | None = None
+    fsr: FsrParams | None = None
 
     def __post_init__(self) -> None:
         if not self.name or not self.name.replace("_", "").isalnum():
@@ -375,6 +415,14 @@ class RobotDescription:
                     "drives.servo_period",
                     "a multiple of physics_timestep dividing control_period",
                     self.drives.servo_period,
+                )
+        if self.fsr is not None:
+            if not isinstance(self.fsr, FsrParams):
+                raise ParameterError("fsr", "a bipedlab.robots.FsrParams or None", self.fsr)
+            half = min(self.sole.length, self.sole.width) / 2
+            if not self.fsr.inset_m < half:
+                raise ParameterError(
+                    "fsr.inset_m", f"< half the sole's width {half:g} m", self.fsr.inset_m
                 )
         if not isinstance(self.contact, ContactParams):
             raise ParameterError("contact", "a bipedlab.robots.ContactParams", self.contact)
@@ -442,8 +490,13 @@ class RobotDescription:
     @property
     def fsr_positions(self) -> np.ndarray:
         """FSR positions in each sole frame (origin under the ankle on the sole plane) [m], shape
-        (2, 4, 2), left foot first; the FSRs sit at the four sole corners."""
-        return np.stack([self.sole.corners(side) for side in LEG_ORDER])
+        (2, 4, 2), left foot first; the FSRs sit at the four sole corners, or ``fsr.inset_m``
+        inside them (same order: front-left, front-right, rear-right, rear-left)."""
+        c = np.stack([self.sole.corners(side) for side in LEG_ORDER])
+        if self.fsr is None or self.fsr.inset_m == 0.0:
+            return c
+        centre = c.mean(axis=1, keepdims=True)
+        return c - np.sign(c - centre) * self.fsr.inset_m
 
     def standing_joint_angles(self, knee: float | None = None) -> np.ndarray:
         """The 12 joint angles of the symmetric standing posture: feet flat under the hips, knee

@@ -217,6 +217,12 @@ class Simulator:
             )
             foot_std = np.full(8, nz.fsr)
             self._fsr_xy = self.robot.fsr_positions  # (2, 4, 2)
+            self._fsr = None
+            if self.robot.fsr is not None:
+                from bipedlab.sim._fsr import FsrModel
+
+                corners = np.stack([self.robot.sole.corners(s) for s in LEG_ORDER])
+                self._fsr = FsrModel(self.robot.fsr, corners, self._fsr_xy)
         else:
             self._s_foot = np.concatenate(
                 [sens(f"{s}_ft_{q}") for s in LEG_ORDER for q in ("force", "torque")]
@@ -289,6 +295,8 @@ class Simulator:
         self._pending: deque[tuple[int, np.ndarray]] = deque()
         self._step_count = 0
         mujoco.mj_forward(m, d)
+        if self.kind is FootSensorKind.FSR4 and self._fsr is not None:
+            self._fsr.reset(d.sensordata[self._s_foot])
         self._foot_lp.reset(self._raw_foot())
         self._prev_momentum: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._zmp_model = np.full(2, np.nan)
@@ -355,7 +363,10 @@ class Simulator:
 
     # ------------------------------------------------------------------ sensors
     def _raw_foot(self) -> np.ndarray:
-        return self.data.sensordata[self._s_foot]
+        raw = self.data.sensordata[self._s_foot]
+        if self.kind is FootSensorKind.FSR4 and self._fsr is not None:
+            return self._fsr.read(raw)
+        return raw
 
     def observe(self) -> Observation:
         """The current sensor readings (noise and filter applied as configured)."""
