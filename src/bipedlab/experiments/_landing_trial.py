@@ -150,6 +150,7 @@ def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> T
             seed=sc.seed,
             servo_delay_s=sc.servo_delay_s,
             control_period=sc.control_period_s,
+            drive="ideal",  # pinned until the landing experiment is rerun on "geared" (issue 11)
         ),
     )
     dt = sim.control_period

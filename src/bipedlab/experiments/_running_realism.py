@@ -29,7 +29,10 @@ class RunningRealism:
         com_error_m: forward error of the body's CoM in the pattern's model [m], in
             [-0.1, 0.1] (the pattern believes the torso CoM this far ahead of the truth).
         noise: sensor noise of the robot's documented levels (seeded).
-        friction: sole-floor Coulomb friction coefficient [-], in (0, 5].
+        friction: sole-floor Coulomb friction coefficient [-], in (0, 5]. Default 1.0: until
+            the friction fix of issue 10 the floor's 1.0 acted whatever this said (it said
+            0.8), so 1.0 is what every earlier running result ran at; the rerun of the running
+            experiment on the realistic plant (issue 12) chooses the value anew.
         seed: seed of the sensor noise [-], >= 0.
     """
 
@@ -38,7 +41,7 @@ class RunningRealism:
     mass_error: float = 0.05
     com_error_m: float = 0.01
     noise: bool = True
-    friction: float = 0.8
+    friction: float = 1.0
     seed: int = 0
 
     def __post_init__(self) -> None:

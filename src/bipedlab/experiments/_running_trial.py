@@ -105,7 +105,12 @@ def run_trial(
     ctrl = RunningController(robot, pat, stab, **(controller or {}))
     sim = Simulator(
         robot,
-        SimOptions(noise=realism.noise, seed=realism.seed, servo_delay_s=realism.servo_delay_s),
+        SimOptions(
+            noise=realism.noise,
+            seed=realism.seed,
+            servo_delay_s=realism.servo_delay_s,
+            drive="ideal",  # pinned until the running experiment is rerun on "geared" (issue 12)
+        ),
     )
     obs = sim.reset(pat.q[0], settle_s=SETTLE_S, base_xy=tuple(pat.body_pos[0, :2]))
     # the pattern clock may be held (touchdown event): run until the pattern has been played
