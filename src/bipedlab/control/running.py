@@ -13,12 +13,14 @@ from typing import Protocol
 
 import numpy as np
 
+from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
+from bipedlab._typing import FloatArray
 from bipedlab.control.distribution import RunPhase, distribute_torque, foot_elevation
 from bipedlab.control.foot_torque import FootTorqueControl
 from bipedlab.control.force_difference import VerticalForceDifferenceControl
 from bipedlab.control.impact import ImpactAbsorber, ImpactAbsorberParams
-from bipedlab.control.limits import ContactLimitReport, SoleGeometry, check_contact_limits
+from bipedlab.control.limits import ContactLimitReport, SoleLimits, check_contact_limits
 from bipedlab.control.lip import LIPParams, LIPStabilizer
 from bipedlab.control.passivity import PassivityObserverController, PoPcParams
 from bipedlab.control.posture import BodyPostureController, BodyPostureParams, body_pose
@@ -39,7 +41,7 @@ class FootLandingController(Protocol):
 
     def reset(self) -> None: ...
 
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
+    def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
         """Vertical foot forces (2,) [N] and planned foot heights (2,) [m] -> offsets (2,) [m]."""
         ...
 
@@ -55,7 +57,7 @@ class PoPcFeet:
         for pc in self._pc:
             pc.reset()
 
-    def step_feet(self, f_z: np.ndarray, z_plan_next: np.ndarray) -> np.ndarray:
+    def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
         """Offsets z1(k+1) - z2(k+1) of both feet [m]."""
         fz = np.maximum(np.asarray(f_z, float), 0.0)
         zp = np.asarray(z_plan_next, float)
@@ -72,7 +74,7 @@ class RunningStabilizerParams:
         foot_torque: :class:`TwoDofParams` of the foot torque loops (plant -k_e).
         force_difference: :class:`TwoDofParams` of eq. (33) (plant +k_z).
         impact: :class:`ImpactAbsorberParams`.
-        sole: :class:`SoleGeometry` for eqs. (6)-(7).
+        sole: :class:`SoleLimits` for eqs. (6)-(7).
         body_com: body CoM c in the base frame [m], 3-vector.
         contact_force_N: measured f_z from which a foot's loops are closed [N], > 0.
         use_pattern_torque: add the pattern's tau_i^d (x, y) to the references.
@@ -84,7 +86,7 @@ class RunningStabilizerParams:
     foot_torque: TwoDofParams
     force_difference: TwoDofParams
     impact: ImpactAbsorberParams
-    sole: SoleGeometry
+    sole: SoleLimits
     body_com: tuple[float, float, float] = (0.0, 0.0, 0.0)
     contact_force_N: float = 20.0
     use_pattern_torque: bool = True
@@ -98,6 +100,16 @@ class RunningStabilizerParams:
         check_range("contact_force_N", self.contact_force_N, 0.0, lo_open=True, unit="N")
         for i, c in enumerate(self.body_com):
             check_range(f"body_com[{i}]", c, unit="m")
+        for name in (
+            "use_pattern_torque",
+            "posture_on",
+            "lip_on",
+            "foot_torque_on",
+            "impact_on",
+            "force_difference_on",
+        ):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(name, "True or False", getattr(self, name))
 
 
 @dataclass
@@ -117,38 +129,38 @@ class RunningInputs:
     """
 
     phase: RunPhase
-    f_d: np.ndarray
-    tau_d: np.ndarray
-    f: np.ndarray
-    tau: np.ndarray
-    rp: np.ndarray
-    rp_d: np.ndarray
-    gyro: np.ndarray
-    gyro_d: np.ndarray
-    r_body_d: np.ndarray
-    p_feet: np.ndarray
-    r_feet: np.ndarray
-    p_feet_d: np.ndarray
-    r_feet_d: np.ndarray
+    f_d: FloatArray
+    tau_d: FloatArray
+    f: FloatArray
+    tau: FloatArray
+    rp: FloatArray
+    rp_d: FloatArray
+    gyro: FloatArray
+    gyro_d: FloatArray
+    r_body_d: FloatArray
+    p_feet: FloatArray
+    r_feet: FloatArray
+    p_feet_d: FloatArray
+    r_feet_d: FloatArray
 
 
 @dataclass
 class RunningOutputs:
     """One tick's outputs (inputs of the IK, eq. (3)) and diagnostics."""
 
-    p_body: np.ndarray
-    r_body: np.ndarray
-    p_feet: np.ndarray
-    r_feet: np.ndarray
-    posture_angles: np.ndarray
-    lip_error: np.ndarray
-    tau_bar: np.ndarray
-    tau_s: np.ndarray
+    p_body: FloatArray
+    r_body: FloatArray
+    p_feet: FloatArray
+    r_feet: FloatArray
+    posture_angles: FloatArray
+    lip_error: FloatArray
+    tau_bar: FloatArray
+    tau_s: FloatArray
     df_z_s: float
     gamma: float
-    dz_a: np.ndarray
+    dz_a: FloatArray
     dz_b: float
-    limits: tuple[ContactLimitReport, ContactLimitReport] = field(default=())  # type: ignore
+    limits: tuple[ContactLimitReport, ...] = field(default=())
 
 
 class RunningStabilizer:
@@ -233,4 +245,4 @@ class RunningStabilizer:
             np.asarray(dz_a, float),
             float(dz_b),
             limits,
-        )  # type: ignore[arg-type]
+        )

@@ -32,15 +32,48 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from bipedlab._errors import ParameterError
 from bipedlab.kinematics import LEG_JOINTS, LEG_ORDER, side_sign
+from bipedlab.robots._contact import check_contact_model
 from bipedlab.robots._description import FootSensorKind, Link, RobotDescription
+from bipedlab.robots._drives import DRIVE_KINDS
 
-__all__ = ["build_mjcf", "CONTACT_SOLREF"]
+__all__ = ["CONTACT_SOLREF", "build_mjcf", "build_sole_mjcf"]
 
-#: Contact time constant and damping ratio of the sole-floor contact (MuJoCo ``solref``).
-#: 5 ms is stiff enough that a sole sinks well under 1 mm under the robot's weight and at least
-#: twice the physics step, as MuJoCo requires for a stable soft contact.
-CONTACT_SOLREF = (0.005, 1.0)
+#: Contact time constant and damping ratio of the ``rigid`` sole-floor contact (MuJoCo
+#: ``solref``). Before issue 10 the sole carried (0.005, 1.0) and the floor MuJoCo's default
+#: (0.02, 1.0) at equal priority, so MuJoCo used their mean, (0.0125, 1.0); that is the value
+#: written now (with the sole's priority), so the ``rigid`` contact at mu = 1 is unchanged.
+CONTACT_SOLREF = (0.0125, 1.0)
+
+
+def _cone(contact: str) -> str:
+    """Friction-cone options: the ``compliant`` contact uses the elliptic (isotropic Coulomb)
+    cone with ``impratio`` 10, which makes MuJoCo's soft friction 10x stiffer than the normal
+    contact, so a sole loaded below its friction limit creeps 10x less (0.3 mrad/s instead of
+    3 mrad/s under 80 % of the torsional limit on hansaram7)."""
+    if contact == "rigid":
+        return 'cone="pyramidal"'
+    return 'cone="elliptic" impratio="10"'
+
+
+def _sole_class(desc: RobotDescription, contact: str) -> str:
+    """The ``sole`` default class: priority 1 over the floor, so its friction is the one used."""
+    mu = desc.friction
+    if contact == "rigid":
+        return (
+            f'<default class="sole"><geom contype="1" conaffinity="1" condim="3" group="0" '
+            f'priority="1" friction="{mu:.9g} 0.005 0.0001" solref="{_f(*CONTACT_SOLREF)}" '
+            'rgba="0.15 0.15 0.15 1"/></default>'
+        )
+    c = desc.contact
+    return (
+        f'<default class="sole"><geom contype="1" conaffinity="1" condim="4" group="0" '
+        f'priority="1" friction="{mu:.9g} {c.torsional_coefficient(mu):.9g} 0" '
+        f'solref="{_f(c.sole_timeconst_s, c.sole_dampratio)}" '
+        'rgba="0.15 0.15 0.15 1"/></default>'
+    )
+
 
 _AXES = {
     "hip_yaw": "0 0 1",
@@ -89,8 +122,9 @@ def _mirror(link: Link, sign: int) -> Link:
     return Link(link.name, link.mass, link.size, (x, -y, z), link.rgba)
 
 
-def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
+def _leg_xml(desc: RobotDescription, side: str, kinds: tuple[str, ...]) -> list[str]:
     leg, servo, sole = desc.leg, desc.servo, desc.sole
+    dv = desc.drives
     s = side_sign(side)
     # joint origins relative to the previous joint (straight leg): the three hip axes meet at
     # the hip joint, the two ankle axes at the ankle joint.
@@ -108,11 +142,25 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
         full = f"{side}_{jname}"
         body = f"{side}_foot" if jname == "ankle_roll" else f"{side}_{link.name}"
         ident = np.diag(link.inertia)
+        if kinds[i] == "geared":
+            assert dv is not None  # checked by the caller
+            # the motor rotor turns in the parent link, on the joint's axis; its inertia is
+            # the joint armature of its own hinge (the rotor body itself is massless)
+            out.append(f'<body name="{full}_rotor" pos="{_f(*offsets[jname])}">')
+            out.append(
+                f'<joint name="{full}_motor" axis="{_AXES[jname]}" '
+                f'armature="{dv.motor_inertia[i]:.9g}" damping="{dv.viscous[i]:.9g}"/>'
+            )
+            out.append('<inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>')
+            out.append("</body>")
+            armature, damping = dv.output_inertia[i], 0.0
+        else:
+            armature, damping = servo.armature[i], servo.damping[i]
         out.append(f'<body name="{body}" pos="{_f(*offsets[jname])}">')
         out.append(
             f'<joint name="{full}" axis="{_AXES[jname]}" '
             f'range="{_f(servo.q_min[i], servo.q_max[i])}" '
-            f'armature="{servo.armature[i]:.9g}" damping="{servo.damping[i]:.9g}"/>'
+            f'armature="{armature:.9g}" damping="{damping:.9g}"/>'
         )
         out.append(_inertial(link.mass, np.asarray(link.pos), ident))
         out.append(_box(f"{side}_{link.name}_geom", link, 1))
@@ -170,7 +218,13 @@ def _leg_xml(desc: RobotDescription, side: str) -> list[str]:
     return out
 
 
-def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
+def build_mjcf(
+    desc: RobotDescription,
+    *,
+    floor_size: float = 20.0,
+    contact: str = "rigid",
+    drives: tuple[str, ...] | None = None,
+) -> str:
     """The MJCF XML string of a robot standing on a flat floor.
 
     The base is placed with straight legs and the soles on the floor; the simulator's
@@ -179,11 +233,29 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
     Args:
         desc: The robot.
         floor_size: Half-size of the floor plane [m] (collision is infinite either way).
+        contact: Sole-floor contact model, ``"rigid"`` (default: sliding friction, critically
+            damped, as before issue 10) or ``"compliant"`` (sliding and torsional friction,
+            elliptic cone, the robot's :class:`~bipedlab.robots.ContactParams`); see
+            :mod:`bipedlab.robots._contact`.
+        drives: drive kind per leg joint (6, both legs alike), ``"ideal"`` or ``"geared"``;
+            ``None``: all ideal. A geared joint ``J`` gets a motor hinge ``J_motor`` in the
+            parent link (rotor inertia as its armature, viscous motor friction; the Coulomb
+            part is applied by the simulator's servo), a fixed tendon
+            ``J_gear`` (``q_motor - q``) with the gear's stiffness and damping, and a torque
+            actuator ``J_motor`` (the simulator's discrete PD writes its control); an ideal
+            joint keeps its ``position`` actuator ``J``.
 
     Returns:
         The MJCF document.
     """
+    check_contact_model(contact)
+    kinds = ("ideal",) * 6 if drives is None else tuple(drives)
+    if len(kinds) != 6 or any(k not in DRIVE_KINDS for k in kinds):
+        raise ParameterError("drives", f"6 drive kinds from {list(DRIVE_KINDS)}", drives)
+    if "geared" in kinds and desc.drives is None:
+        raise ParameterError("drives", "ideal only (the robot has no DriveParams)", drives)
     leg, sv = desc.leg, desc.servo
+    cone = _cone(contact)
     m_b, c_b, i_b = _combined_inertial(desc.body_links)
     h = desc.height
     z0 = leg.leg_length - leg.hip_offset_z
@@ -192,15 +264,13 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
         f"<mujoco model={quoteattr(desc.name)}>",
         '<compiler angle="radian" autolimits="true"/>',
         f'<option timestep="{desc.physics_timestep:.9g}" integrator="implicitfast" '
-        'gravity="0 0 -9.81" cone="pyramidal"/>',
+        f'gravity="0 0 -9.81" {cone}/>',
         '<visual><quality shadowsize="0"/><global offwidth="1280" offheight="720"/>'
         '<headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/></visual>',
         "<default>",
         '<geom contype="0" conaffinity="0" density="0"/>',
         '<default class="visual"><geom contype="0" conaffinity="0" group="1"/></default>',
-        f'<default class="sole"><geom contype="1" conaffinity="1" condim="3" group="0" '
-        f'friction="{desc.friction:.9g} 0.005 0.0001" solref="{_f(*CONTACT_SOLREF)}" '
-        'rgba="0.15 0.15 0.15 1"/></default>',
+        _sole_class(desc, contact),
         '<site group="3"/>',
         "</default>",
         "<asset>",
@@ -220,16 +290,37 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
     for lk in desc.body_links:
         lines.append(_box(f"{lk.name}_geom", lk, 1))
     for side in LEG_ORDER:
-        lines.extend(_leg_xml(desc, side))
-    lines += ["</body>", "</worldbody>", "<actuator>"]
+        lines.extend(_leg_xml(desc, side, kinds))
+    lines += ["</body>", "</worldbody>"]
+    if "geared" in kinds:
+        dv = desc.drives
+        assert dv is not None
+        lines.append("<tendon>")
+        for side in LEG_ORDER:
+            for i, jname in enumerate(LEG_JOINTS):
+                if kinds[i] == "geared":
+                    full = f"{side}_{jname}"
+                    lines.append(
+                        f'<fixed name="{full}_gear" stiffness="{dv.gear_stiffness[i]:.9g}" '
+                        f'damping="{dv.gear_damping[i]:.9g}" springlength="0">'
+                        f'<joint joint="{full}_motor" coef="1"/><joint joint="{full}" coef="-1"/>'
+                        "</fixed>"
+                    )
+        lines.append("</tendon>")
+    lines.append("<actuator>")
     for side in LEG_ORDER:
         for i, jname in enumerate(LEG_JOINTS):
             full = f"{side}_{jname}"
             lim = sv.torque_limit[i]
-            lines.append(
-                f'<position name="{full}" joint="{full}" kp="{sv.kp[i]:.9g}" kv="{sv.kd[i]:.9g}" '
-                f'forcerange="{_f(-lim, lim)}"/>'
-            )
+            if kinds[i] == "geared":
+                lines.append(
+                    f'<motor name="{full}_motor" joint="{full}_motor" ctrlrange="{_f(-lim, lim)}"/>'
+                )
+            else:
+                lines.append(
+                    f'<position name="{full}" joint="{full}" kp="{sv.kp[i]:.9g}" '
+                    f'kv="{sv.kd[i]:.9g}" forcerange="{_f(-lim, lim)}"/>'
+                )
     lines += ["</actuator>", "<sensor>"]
     if FootSensorKind(desc.foot_sensor) is FootSensorKind.FSR4:
         for side in LEG_ORDER:
@@ -247,3 +338,52 @@ def build_mjcf(desc: RobotDescription, *, floor_size: float = 20.0) -> str:
     ]
     assert math.isfinite(m_b)
     return "\n".join(lines)
+
+
+def build_sole_mjcf(
+    desc: RobotDescription, *, mass: float | None = None, contact: str = "compliant"
+) -> str:
+    """The MJCF of one of the robot's soles as a free rigid body above the floor (for the
+    drop, slip and torsion tests of ``bipedlab robots characterise``).
+
+    The body is the left sole box (the robot's ``sole`` contact class, so friction and
+    compliance are those of the robot model) carrying ``mass`` as a uniform box; its free
+    joint is ``sole``, its centre 1 m above the floor (the caller places it).
+
+    Args:
+        desc: The robot (sole geometry, friction, contact parameters, physics step).
+        mass: Mass carried by the sole [kg], > 0 (default the robot's mass).
+        contact: ``"rigid"`` or ``"compliant"`` (see :func:`build_mjcf`).
+
+    Returns:
+        The MJCF document.
+    """
+    check_contact_model(contact)
+    m = desc.mass if mass is None else float(mass)
+    if not m > 0:
+        raise ValueError(f"mass must be > 0 kg, got {mass!r}")
+    sole = desc.sole
+    box = Link("sole_body", m, (sole.length, sole.width, sole.thickness))
+    cone = _cone(contact)
+    half = _f(sole.length / 2, sole.width / 2, sole.thickness / 2)
+    return "\n".join(
+        [
+            f"<mujoco model={quoteattr(desc.name + '_sole')}>",
+            '<compiler angle="radian" autolimits="true"/>',
+            f'<option timestep="{desc.physics_timestep:.9g}" integrator="implicitfast" '
+            f'gravity="0 0 -9.81" {cone}/>',
+            "<default>",
+            '<geom contype="0" conaffinity="0" density="0"/>',
+            _sole_class(desc, contact),
+            "</default>",
+            "<worldbody>",
+            '<geom name="floor" type="plane" size="5 5 0.05" contype="1" conaffinity="1"/>',
+            '<body name="sole" pos="0 0 1">',
+            '<freejoint name="sole"/>',
+            _inertial(m, np.zeros(3), np.diag(box.inertia)),
+            f'<geom name="sole_geom" class="sole" type="box" size="{half}"/>',
+            "</body>",
+            "</worldbody>",
+            "</mujoco>",
+        ]
+    )

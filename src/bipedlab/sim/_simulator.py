@@ -25,17 +25,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY as _G
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int, check_range
 from bipedlab.control.filters import FirstOrderLowPass as _LowPass
 from bipedlab.kinematics import LEG_ORDER, matrix_to_rpy
 from bipedlab.robots import FootSensorKind, RobotDescription, build_mjcf, get_robot
+from bipedlab.robots._contact import check_contact_model
+from bipedlab.robots._drives import check_drive
 from bipedlab.sim._mj import mujoco
 from bipedlab.sim._types import Observation, TrueState
 
 __all__ = ["SimOptions", "Simulator"]
-
-_G = 9.81
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,15 @@ class SimOptions:
             the robot's default (HanSaRam-VII 10 ms as seed 000 filters its FSRs; HRP-2LR 0).
         control_period: override of the robot's control period [s], or ``None``.
         physics_timestep: override of the robot's physics step [s], or ``None``.
+        friction: sole-floor friction coefficient of this run [-], in (0, 10], or ``None`` for
+            the robot's :attr:`~bipedlab.robots.RobotDescription.friction`.
+        contact: sole-floor contact model, ``"rigid"`` or ``"compliant"`` (see
+            :func:`bipedlab.robots.build_mjcf`), or ``None``: ``rigid`` with the ``ideal``
+            drive (the plant before issue 10), ``compliant`` otherwise.
+        drive: joint drives, ``"ideal"`` (default: the PD position servos of before issue 10,
+            so existing callers are unchanged), ``"geared"`` (every joint the robot's geared
+            drive, :class:`~bipedlab.robots.DriveParams`) or ``"robot"`` (each joint the kind
+            the robot description selects).
     """
 
     noise: bool = True
@@ -59,6 +69,9 @@ class SimOptions:
     foot_lowpass_s: float | None = None
     control_period: float | None = None
     physics_timestep: float | None = None
+    friction: float | None = None
+    contact: str | None = None
+    drive: str = "ideal"
 
     def __post_init__(self) -> None:
         if not isinstance(self.noise, bool):
@@ -73,6 +86,33 @@ class SimOptions:
             check_range(
                 "physics_timestep", self.physics_timestep, 0.0, 0.01, lo_open=True, unit="s"
             )
+        if self.friction is not None:
+            check_range("friction", self.friction, 0.0, 10.0, lo_open=True)
+        if self.contact is not None:
+            check_contact_model(self.contact)
+        check_drive(self.drive, allow_robot=True)
+
+    @property
+    def contact_model(self) -> str:
+        """The contact model this run uses (``contact``; when ``None``, ``rigid`` for the
+        ideal drive and ``compliant`` otherwise)."""
+        if self.contact is not None:
+            return self.contact
+        return "rigid" if self.drive == "ideal" else "compliant"
+
+    def drive_kinds(self, robot: RobotDescription) -> tuple[str, ...]:
+        """Drive kind per leg joint (6) for ``robot``.
+
+        Raises:
+            ParameterError: ``geared``/``robot`` for a robot without drive parameters.
+        """
+        if self.drive == "ideal":
+            return ("ideal",) * 6
+        if robot.drives is None:
+            raise ParameterError(
+                "drive", f"'ideal' (robot {robot.name!r} has no DriveParams)", self.drive
+            )
+        return ("geared",) * 6 if self.drive == "geared" else tuple(robot.drives.kind)
 
 
 class Simulator:
@@ -93,18 +133,26 @@ class Simulator:
     def __init__(self, robot: str | RobotDescription, options: SimOptions | None = None) -> None:
         self.options = options or SimOptions()
         desc = get_robot(robot)
-        if self.options.control_period is not None or self.options.physics_timestep is not None:
+        o = self.options
+        if o.control_period is not None or o.physics_timestep is not None or o.friction:
             import dataclasses
 
             desc = dataclasses.replace(
                 desc,
-                control_period=self.options.control_period or desc.control_period,
-                physics_timestep=self.options.physics_timestep or desc.physics_timestep,
+                control_period=o.control_period or desc.control_period,
+                physics_timestep=o.physics_timestep or desc.physics_timestep,
+                friction=o.friction or desc.friction,
             )
         self.robot = desc
-        self.xml = build_mjcf(desc)
+        self.drive_kinds = o.drive_kinds(desc)
+        self.xml = build_mjcf(desc, contact=o.contact_model, drives=self.drive_kinds)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
+        self._geared = None
+        if "geared" in self.drive_kinds:
+            from bipedlab.sim._drives import GearedServo
+
+            self._geared = GearedServo(self.model, desc, self.drive_kinds)
         self.control_period = desc.control_period
         self.substeps = desc.substeps
         self.dt = desc.physics_timestep
@@ -129,10 +177,17 @@ class Simulator:
         aid = [
             mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.robot.joint_names
         ]
-        if aid != sorted(aid) or aid[0] != 0:
-            self._act = np.array(aid)
-        else:
+        # joints with a position actuator (ideal drives); geared joints have none (-1)
+        self._ideal_idx = np.array([i for i, a in enumerate(aid) if a >= 0], dtype=int)
+        ideal = [a for a in aid if a >= 0]
+        if len(ideal) == 12 and ideal == sorted(ideal) and ideal[0] == 0:
             self._act = None  # actuators already in joint order: write ctrl directly
+        else:
+            self._act = np.array(ideal, dtype=int)
+        self._enc_qadr, self._enc_vadr = self._qadr, self._vadr
+        if self._geared is not None:
+            self._enc_qadr = self._geared.encoder_qadr(self._qadr)
+            self._enc_vadr = self._geared.encoder_vadr(self._vadr)
         self._base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
         self._sole_site = np.array(
             [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{s}_sole") for s in LEG_ORDER]
@@ -161,6 +216,12 @@ class Simulator:
             )
             foot_std = np.full(8, nz.fsr)
             self._fsr_xy = self.robot.fsr_positions  # (2, 4, 2)
+            self._fsr = None
+            if self.robot.fsr is not None:
+                from bipedlab.sim._fsr import FsrModel
+
+                corners = np.stack([self.robot.sole.corners(s) for s in LEG_ORDER])
+                self._fsr = FsrModel(self.robot.fsr, corners, self._fsr_xy)
         else:
             self._s_foot = np.concatenate(
                 [sens(f"{s}_ft_{q}") for s in LEG_ORDER for q in ("force", "torque")]
@@ -227,9 +288,14 @@ class Simulator:
                     lowest = min(lowest, v[2])
         d.qpos[2] -= lowest
         self._set_ctrl(q)
+        self._ref = q.copy()
+        if self._geared is not None:
+            self._geared.reset(d, q)
         self._pending: deque[tuple[int, np.ndarray]] = deque()
         self._step_count = 0
         mujoco.mj_forward(m, d)
+        if self.kind is FootSensorKind.FSR4 and self._fsr is not None:
+            self._fsr.reset(d.sensordata[self._s_foot])
         self._foot_lp.reset(self._raw_foot())
         self._prev_momentum: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._zmp_model = np.full(2, np.nan)
@@ -247,8 +313,24 @@ class Simulator:
     def _set_ctrl(self, q: np.ndarray) -> None:
         if self._act is None:
             self.data.ctrl[:12] = q
-        else:
-            self.data.ctrl[self._act] = q
+        elif self._act.size:
+            self.data.ctrl[self._act] = q[self._ideal_idx]
+
+    def _step_geared(self, q_ref: np.ndarray) -> None:
+        """One control period with geared drives: the servo's discrete PD once per servo
+        period, the physics in between; references delayed by ``servo_delay_s`` as for the
+        ideal servos (taking effect at the first servo sample after they are due)."""
+        m, d, g = self.model, self.data, self._geared
+        assert g is not None
+        self._pending.append((self._step_count + self._delay_steps, q_ref.copy()))
+        k = self._step_count
+        for _ in range(self.substeps // g.steps_per_tick):
+            while self._pending and self._pending[0][0] <= k:
+                self._ref = self._pending.popleft()[1]
+                self._set_ctrl(self._ref)
+            g.tick(d, self._ref)
+            mujoco.mj_step(m, d, g.steps_per_tick)
+            k += g.steps_per_tick
 
     def step(self, q_ref: np.ndarray) -> Observation:
         """Advance one control period with joint references ``q_ref`` (12,) [rad].
@@ -258,7 +340,9 @@ class Simulator:
         """
         q_ref = np.asarray(q_ref, dtype=float)
         m, d, n = self.model, self.data, self.substeps
-        if self._delay_steps == 0:
+        if self._geared is not None:
+            self._step_geared(q_ref)
+        elif self._delay_steps == 0:
             self._set_ctrl(q_ref)
             mujoco.mj_step(m, d, n)
         else:
@@ -278,7 +362,10 @@ class Simulator:
 
     # ------------------------------------------------------------------ sensors
     def _raw_foot(self) -> np.ndarray:
-        return self.data.sensordata[self._s_foot]
+        raw = self.data.sensordata[self._s_foot]
+        if self.kind is FootSensorKind.FSR4 and self._fsr is not None:
+            return self._fsr.read(raw)
+        return raw
 
     def observe(self) -> Observation:
         """The current sensor readings (noise and filter applied as configured)."""
@@ -287,7 +374,7 @@ class Simulator:
         foot = self._raw_foot()
         acc = d.sensordata[self._s_acc]
         gyro = d.sensordata[self._s_gyro]
-        q = d.qpos[self._qadr]
+        q = d.qpos[self._enc_qadr]
         if self.options.noise:
             e = self._rng.standard_normal(self._std.shape[0]) * self._std
             nf = foot.shape[0]
@@ -307,7 +394,7 @@ class Simulator:
             torque = np.zeros((2, 3))
             torque[:, 0] = (fsr * xy[:, :, 1]).sum(axis=1)
             torque[:, 1] = -(fsr * xy[:, :, 0]).sum(axis=1)
-            return Observation(self.t, q, d.qvel[self._vadr], acc, gyro, force, torque, fsr=fsr)
+            return Observation(self.t, q, d.qvel[self._enc_vadr], acc, gyro, force, torque, fsr=fsr)
         ft = foot.reshape(2, 6)
         # MuJoCo's force/torque sensors give the wrench the sole plate (child) exerts on the
         # ankle (parent) side... expressed in the sole-plate site frame; rotate into the foot
@@ -322,7 +409,15 @@ class Simulator:
         torque[:, 0] -= dz * f[:, 1]
         torque[:, 1] += dz * f[:, 0]
         return Observation(
-            self.t, q, d.qvel[self._vadr], acc, gyro, f.copy(), torque, ft_force=f, ft_torque=tau
+            self.t,
+            q,
+            d.qvel[self._enc_vadr],
+            acc,
+            gyro,
+            f.copy(),
+            torque,
+            ft_force=f,
+            ft_torque=tau,
         )
 
     @property
@@ -364,10 +459,11 @@ class Simulator:
         """True floor contact forces: per-foot vertical force (2,) [N] and the centre of
         pressure of all floor contacts (2,) [m] (NaN when nothing touches).
 
-        Vectorised over the contacts for pyramidal friction cones of dimension 3 (the robots'
-        MJCF): the normal force is the sum of the four pyramid-edge forces, the tangential
-        ones ``mu_i (f_2i - f_2i+1)`` (MuJoCo's ``mju_decodePyramid``); any other contact
-        goes through ``mj_contactForce``. Tested equal to ``mj_contactForce`` in tests/sim.
+        Vectorised over the contacts when all have the same condim: for pyramidal cones the
+        normal force is the sum of the pyramid-edge forces, the tangential ones
+        ``mu_i (f_2i - f_2i+1)`` (MuJoCo's ``mju_decodePyramid``); for elliptic cones the rows
+        are the contact-frame components. Anything else goes through ``mj_contactForce``.
+        Tested equal to ``mj_contactForce`` in tests/sim.
         """
         m, d = self.model, self.data
         ncon = d.ncon
@@ -377,14 +473,19 @@ class Simulator:
         geom = con.geom
         adr = con.efc_address
         frame = con.frame  # rows: normal, tangent 1, tangent 2 (world); z components 2, 5, 8
-        if self._pyramidal and (con.dim == 3).all() and (adr >= 0).all():
-            f = d.efc_force[adr[:, None] + _PYR4]
+        dim = con.dim
+        uniform = (dim == dim[0]).all() and dim[0] >= 3 and (adr >= 0).all()
+        if uniform and self._pyramidal:
+            f = d.efc_force[adr[:, None] + np.arange(2 * (dim[0] - 1))]
             mu = con.friction
             fvert = np.abs(
                 f.sum(axis=1) * frame[:, 2]
                 + mu[:, 0] * (f[:, 0] - f[:, 1]) * frame[:, 5]
                 + mu[:, 1] * (f[:, 2] - f[:, 3]) * frame[:, 8]
             )
+        elif uniform:  # elliptic: rows are normal, tangent 1, tangent 2 (, spin...)
+            f = d.efc_force[adr[:, None] + _ELL3]
+            fvert = np.abs(f[:, 0] * frame[:, 2] + f[:, 1] * frame[:, 5] + f[:, 2] * frame[:, 8])
         else:
             fvert = np.zeros(ncon)
             buf = np.zeros(6)
@@ -451,10 +552,6 @@ class Simulator:
             zmp_model=self._zmp_model.copy(),
         )
 
-    def standing_com_height(self) -> float:
-        """CoM height of the robot in its standing posture [m] (computed, model at reset)."""
-        return float(self.data.subtree_com[self._base][2])
-
     def fell(
         self,
         *,
@@ -471,8 +568,8 @@ class Simulator:
         return tilt > tilt_limit or d.xpos[self._base][2] < height_ratio * h0
 
 
-#: Offsets of the four pyramid-edge rows of a condim-3 contact in ``efc_force``.
-_PYR4 = np.arange(4)
+#: Offsets of the normal and two tangential rows of an elliptic contact in ``efc_force``.
+_ELL3 = np.arange(3)
 
 #: Sign turning MuJoCo's force/torque sensor reading into the ground reaction on the robot
 #: (checked by tests/sim: standing, the vertical force is +m g).
