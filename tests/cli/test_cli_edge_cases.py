@@ -78,6 +78,7 @@ CONT = ["passive", "continue", "simplest", "--param", "slope"]
         (["passive", "gait", "compass", "--slope", "-1e-3"], "slope"),
         (["passive", "gait", "compass", "--out", ""], "--out"),
         (["walk", "--robot", "hansaram7", "--out", ""], "--out"),
+        (["robots", "characterise", "hansaram7", "--out", ""], "--out"),
     ],
 )
 def test_bad_argument_is_one_line_before_any_work(capsys, argv, needle):

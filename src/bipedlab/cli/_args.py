@@ -89,6 +89,11 @@ def nonempty_path(text: str) -> Path:
     return Path(text)
 
 
+def nonempty_path_str(text: str) -> str:
+    """:func:`nonempty_path` for commands that take the path as a string."""
+    return str(nonempty_path(text))
+
+
 # --- values -------------------------------------------------------------------------------------
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from bipedlab.cli._args import nonempty_path_str
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``robots`` sub-command (and ``robots characterise``)."""
@@ -23,7 +25,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="ideal",
         help="joint drives: ideal (default; rigid contact) or geared (compliant contact)",
     )
-    c.add_argument("--out", default=None, help="folder for characterise.json and the figures")
+    c.add_argument(
+        "--out",
+        type=nonempty_path_str,
+        default=None,
+        help="folder for characterise.json and the figures",
+    )
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=_characterise)
 
