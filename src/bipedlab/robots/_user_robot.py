@@ -546,7 +546,7 @@ class _Loader:
                             fld,
                             f"joint {self.name(mj.mjtObj.mjOBJ_JOINT, jj)!r} lies between "
                             f"{'the base' if i == 0 else repr(leg.joints[i - 1].joint)} and "
-                            f"{leg.joints[i].joint!r}: the joints are not a chain from the base",
+                            f"{leg.joints[i].joint!r}: joints out of kinematic order (not a chain from the base to the sole)",
                         )
                         return None
                 chain_bodies.append(between)
@@ -663,7 +663,7 @@ class _Loader:
             lo_m, hi_m = (float(v) for v in m.jnt_range[j])
         else:
             lo_m, hi_m = -math.pi, math.pi
-        lo, hi = (lo_m, hi_m) if sign > 0 else (-hi_m, -lo_m)
+        lo, hi = (lo_m, hi_m) if sign > 0 else (0.0 - hi_m, 0.0 - lo_m)
         return LegJoint(
             role=LEG_JOINTS[i],
             joint=jname,
@@ -865,7 +865,7 @@ class _Loader:
                 )
             elif m.jnt_stiffness[j] <= 0:
                 self.problem(
-                    None,
+                    "mjcf",
                     f"joint {self.name(mj.mjtObj.mjOBJ_JOINT, j)!r} is not a leg joint and has "
                     "no actuator (nor a spring) to hold it",
                 )
@@ -950,7 +950,11 @@ class _Loader:
             )
             return None
         lo, hi = 0.0, min(lg.leg_length for lg in legs) * 0.8  # the hips drop by lo..hi
-        if (ph := pose(hi)) is None or self.stand_heights(ph, legs)[1] > target:
+        for _ in range(20):  # the deepest crouch the IK reaches within the joint limits
+            if (ph := pose(hi)) is not None:
+                break
+            hi *= 0.9
+        if ph is None or self.stand_heights(ph, legs)[1] > target:
             self.problem(
                 "standing.com_height", f"{target:g} m cannot be reached by bending the legs"
             )

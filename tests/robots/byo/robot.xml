@@ -41,7 +41,7 @@
             <geom class="vis" type="capsule" fromto="0 0 0 0 0 -0.28" size="0.025" mass="1.5"/>
             <body name="l_ankle" pos="0 0 -0.28">
               <joint name="l_ank_y" axis="0 1 0" range="-1.0 0.8"/>
-              <geom class="vis" type="sphere" size="0.02" mass="0.3"/>
+              <geom name="l_ankle_ball" class="vis" type="sphere" size="0.02" mass="0.3"/>
               <body name="l_foot" pos="0 0 -0.015">
                 <joint name="l_ank_x" axis="-1 0 0" range="-0.5 0.5"/>
                 <geom name="l_heel" class="sole" type="box" pos="-0.01 0 -0.04" size="0.05 0.04 0.01" mass="0.4"/>
@@ -66,7 +66,7 @@
             <geom class="vis" type="capsule" fromto="0 0 0 0 0 -0.28" size="0.025" mass="1.5"/>
             <body name="r_ankle" pos="0 0 -0.28">
               <joint name="r_ank_y" axis="0 1 0" range="-1.0 0.8"/>
-              <geom class="vis" type="sphere" size="0.02" mass="0.3"/>
+              <geom name="r_ankle_ball" class="vis" type="sphere" size="0.02" mass="0.3"/>
               <body name="r_foot" pos="0 0 -0.015">
                 <joint name="r_ank_x" axis="1 0 0" range="-0.5 0.5"/>
                 <geom name="r_heel" class="sole" type="box" pos="-0.01 0 -0.04" size="0.05 0.04 0.01" mass="0.4"/>
