@@ -118,6 +118,8 @@ def test_example_is_the_test_robot() -> None:
     """examples/robots/byo ships the same robot (a copy)."""
     assert (EXAMPLE / "robot.xml").read_text() == XML
     assert (EXAMPLE / "robot.toml").read_text() == TOML
+    doc = (Path(__file__).parents[2] / "docs" / "robot_files.md").read_text()
+    assert TOML in doc and XML in doc  # the documented complete example is the shipped one
 
 
 # --- malformed robot files: one line each, naming the field, exit 2 ----------------------------
