@@ -210,6 +210,11 @@ MALFORMED = {
         XML,
         [("base", "valid string, got 3"), ("sensors.imu", "valid boolean, got 'yes'")],
     ),
+    "joint_not_a_name": (
+        _rep('"l_hip_z",', "1,"),
+        XML,
+        [("legs.left.joints[0]", "expected a joint name or a table")],
+    ),
     "bad_sign": (
         _rep('{ joint = "r_knee", sign = -1 }', '{ joint = "r_knee", sign = 2 }'),
         XML,

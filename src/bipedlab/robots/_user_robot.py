@@ -312,10 +312,15 @@ def _pydantic_message(err: dict[str, Any]) -> str:
         return "required field missing"
     if kind == "extra_forbidden":
         return "unknown field"
+    got = err.get("input")
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        loc = err.get("loc", ())
+        if len(loc) >= 2 and loc[-2] == "joints" and isinstance(loc[-1], int):
+            return f'expected a joint name or a table {{joint = "...", sign = -1}}, got {got!r}'
+        return f"expected a table, got {got!r}"
     msg = str(err.get("msg", "invalid"))
     for prefix in ("Value error, ", "Assertion failed, "):
         msg = msg.removeprefix(prefix)
-    got = err.get("input")
     if "input" in err and not isinstance(got, dict) and ", got " not in msg:
         msg += f", got {got!r}"
     return msg.splitlines()[0]
