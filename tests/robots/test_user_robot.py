@@ -418,3 +418,13 @@ def test_numerical_ik_tracks_a_step_on_the_test_robot() -> None:
 def test_legs_are_in_leg_order() -> None:
     r = load_user_robot(BYO / "robot.toml")
     assert tuple(lg.side for lg in r.legs) == LEG_ORDER
+
+
+def test_check_is_wired_into_the_bipedlab_command(capsys):
+    """``bipedlab robots check FILE`` reaches the checker through the real CLI entry point."""
+    from bipedlab.cli import main
+
+    assert main(["robots", "check", str(BYO / "robot.toml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["ok"] is True
+    assert main(["robots", "check", str(BYO / "nope.toml")]) == 2

@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 import json
 
+from bipedlab.cli import robots_check
+
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``robots`` sub-command (and ``robots characterise``)."""
+    """Add the ``robots`` sub-command (and ``robots characterise``, ``robots check``)."""
     p = sub.add_parser("robots", help="list the robots with mass, height, DOF and sensors")
     p.add_argument("--json", action="store_true", help="print a JSON list")
     p.set_defaults(func=_run)
@@ -26,6 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--out", default=None, help="folder for characterise.json and the figures")
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=_characterise)
+    robots_check.register(acts)
 
 
 def _run(args: argparse.Namespace) -> int:
