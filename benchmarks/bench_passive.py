@@ -23,11 +23,10 @@ from scipy.integrate import solve_ivp
 from bipedlab.passive import get_model
 from bipedlab.passive._generated import compass as gc
 from bipedlab.passive._generated import kneed as gk
-from bipedlab.passive._systems import kneed_swing_foot
 from bipedlab.passive.basin import basin_slice
 from bipedlab.passive.compass import heel_strike as compass_heel
 from bipedlab.passive.kneed import heel_strike as kneed_heel
-from bipedlab.passive.kneed import knee_strike
+from bipedlab.passive.kneed import knee_strike, kneed_swing_foot
 
 RTOL, ATOL = 1e-10, 1e-12
 

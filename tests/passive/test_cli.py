@@ -74,7 +74,16 @@ def test_simulate_reports_a_fall_as_a_status(capsys):
     "argv,needle",
     [
         (["passive", "gait", "nosuch"], "unknown model 'nosuch'"),
-        (["passive", "gait", "compass", "--set", "m=-1"], "m: expected > 0 kg"),
+        (["passive", "gait", "compass", "--set", "m=-1"], "m: expected in (0, 1e+06] kg"),
+        # issue 14: huge masses were a ZeroDivisionError traceback; now a parameter range
+        (["passive", "gait", "compass", "--set", "m_h=1e18"], "m_h: expected in (0, 1e+06] kg"),
+        (["passive", "gait", "compass", "--set", "m_h=1e300"], "m_h"),
+        (["passive", "gait", "compass", "--set", "m_h=1e5", "--set", "m=1e-3"], "mass ratio"),
+        # issue 14: a state far outside the physical range is rejected before integrating
+        (
+            ["passive", "simulate", "simplest", "--state=-1e15,1e15,1e6,-1e3", "--strides", "5"],
+            "state",
+        ),
         (["passive", "gait", "compass", "--set", "bogus=1"], "bogus"),
         (["passive", "gait", "compass", "--slope", "1.6"], "slope: expected in [0, 1.5708)"),
         (["passive", "gait", "compass", "--slope", "-0.1"], "slope"),

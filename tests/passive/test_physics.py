@@ -12,7 +12,9 @@ from bipedlab.passive import get_model
 from bipedlab.passive import kneed as kneed_mod
 from bipedlab.passive._generated import compass as gc
 from bipedlab.passive._generated import kneed as gk
-from bipedlab.passive._systems import COMPASS, KNEED_UNLOCKED, kneed_hip, rhs
+from bipedlab.passive.compass import rhs as compass_rhs
+from bipedlab.passive.kneed import kneed_hip
+from bipedlab.passive.kneed import rhs_unlocked as kneed_rhs_unlocked
 
 from . import _reference as ref
 
@@ -71,7 +73,7 @@ def test_kneed_accelerations_match_independent_equations(over):
     out = np.empty(6)
     for _ in range(20):
         x = RNG.normal(size=6) * 0.4
-        rhs(KNEED_UNLOCKED, x, m._p, out)
+        kneed_rhs_unlocked(x, m._p, out)
         a = ref.accel(r.bodies(False), x[:3], x[3:], P.g)
         np.testing.assert_allclose(out[3:], a, rtol=1e-10, atol=1e-10)
 
@@ -83,7 +85,7 @@ def test_compass_accelerations_match_independent_equations():
     out = np.empty(4)
     for _ in range(20):
         x = RNG.normal(size=4) * 0.4
-        rhs(COMPASS, x, m._p, out)
+        compass_rhs(x, m._p, out)
         np.testing.assert_allclose(
             out[2:], ref.accel(r.bodies(), x[:2], x[2:], P.g), rtol=1e-10, atol=1e-10
         )
@@ -225,13 +227,10 @@ def test_stride_jacobian_is_consistent_across_step_sizes():
 
 def test_event_state_lies_on_the_guard():
     """Heel strike is located to the guard surface, not the first step past it."""
-    from bipedlab.passive.compass import stride
-
     m = get_model("compass")
     g = m.find_gait()
-    rec_t, rec_y = np.empty(0), np.empty((0, 4))
     for rtol in (1e-6, 1e-10):
-        code, y1, t, s, *_ = stride(g.state.copy(), m._p, rtol, 1e-12, 10.0, rec_t, rec_y)
+        y1 = m.stride(g.state, rtol=rtol, atol=1e-12).state
         # after relabelling, the new swing foot (old stance) is on the slope: th1 + th2 = -2 gamma
         assert abs(y1[0] + y1[1] + 2 * m.slope) < 1e-13
 

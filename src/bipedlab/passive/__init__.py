@@ -13,6 +13,7 @@ Example:
 from bipedlab.passive._model import (
     Gait,
     GaitNotFound,
+    GaitSearchFailure,
     PassiveModel,
     SimulationResult,
     StrideResult,
@@ -29,6 +30,7 @@ __all__ = [
     "CompassParams",
     "Gait",
     "GaitNotFound",
+    "GaitSearchFailure",
     "KneedParams",
     "KneedWalker",
     "PassiveModel",

@@ -249,7 +249,36 @@ from math import cos, sin
 import numba as nb
 
 _jit = nb.njit(cache=True, fastmath=False)
+
+#: names of the parameter vector's entries, in order
+PARAM_NAMES = {params}
+#: index of each parameter in the parameter vector ``p``
+{constants}
+N_PARAMS = {n_params}
 '''
+
+
+def param_index_name(name: str) -> str:
+    """The generated index constant of a parameter (``"m_h"`` -> ``"P_M_H"``)."""
+    return "P_" + name.upper()
+
+
+def _header(model: str, params: tuple[str, ...], q: str, qd: str) -> str:
+    constants = "\n".join(f"{param_index_name(n)} = {i}" for i, n in enumerate(params))
+    return _HEADER.format(
+        model=model, params=params, q=q, qd=qd, constants=constants, n_params=len(params)
+    )
+
+
+def _named_params(src: str, params: tuple[str, ...]) -> str:
+    """Replace positional parameter reads ``p[5]`` by named ones ``p[P_A1]``.
+
+    The derivation and CSE run on the positional symbols (so the generated arithmetic, and
+    therefore every number, is the same as with positional reads); only the text changes.
+    """
+    import re
+
+    return re.sub(r"\bp\[(\d+)\]", lambda m: f"p[{param_index_name(params[int(m[1])])}]", src)
 
 
 def _printer():
@@ -356,23 +385,21 @@ def generated_sources() -> dict[str, str]:
     """Source text of each generated module, keyed by file name."""
     out = {}
     kp = kneed_phases()
-    src = _HEADER.format(
-        model="kneed walker",
-        params=KNEED_PARAMS,
-        q="(th1 stance, th2 swing thigh, th3 swing shank)",
-        qd="(w1, w2, w3)",
+    src = _header(
+        "kneed walker",
+        KNEED_PARAMS,
+        "(th1 stance, th2 swing thigh, th3 swing shank)",
+        "(w1, w2, w3)",
     )
-    src += "\n\n" + _phase_code("unlocked", kp["unlocked"], KNEED_PARAMS, point_foot_variant=True)
-    src += "\n\n" + _phase_code("locked", kp["locked"], KNEED_PARAMS, point_foot_variant=True)
-    src += "\n\n" + _impact_code("heel", kneed_heel_impact(), KNEED_PARAMS, [th1, th2])
-    out["kneed.py"] = src
+    body = _phase_code("unlocked", kp["unlocked"], KNEED_PARAMS, point_foot_variant=True)
+    body += "\n\n" + _phase_code("locked", kp["locked"], KNEED_PARAMS, point_foot_variant=True)
+    body += "\n\n" + _impact_code("heel", kneed_heel_impact(), KNEED_PARAMS, [th1, th2])
+    out["kneed.py"] = src + "\n\n" + _named_params(body, KNEED_PARAMS)
     cp = compass_phases()
-    src = _HEADER.format(
-        model="compass gait", params=COMPASS_PARAMS, q="(th1 stance, th2 swing)", qd="(w1, w2)"
-    )
-    src += "\n\n" + _phase_code("swing", cp["swing"], COMPASS_PARAMS)
-    src += "\n\n" + _impact_code("heel", compass_heel_impact(), COMPASS_PARAMS, [th1, th2])
-    out["compass.py"] = src
+    src = _header("compass gait", COMPASS_PARAMS, "(th1 stance, th2 swing)", "(w1, w2)")
+    body = _phase_code("swing", cp["swing"], COMPASS_PARAMS)
+    body += "\n\n" + _impact_code("heel", compass_heel_impact(), COMPASS_PARAMS, [th1, th2])
+    out["compass.py"] = src + "\n\n" + _named_params(body, COMPASS_PARAMS)
     return out
 
 

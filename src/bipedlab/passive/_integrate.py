@@ -14,6 +14,16 @@ A guard is *armed* only after it has been seen strictly on its pre-crossing side
 ``ARM_EPS``); this makes restarting exactly on a guard surface (after an impact, after a
 scuff) safe. ``dirs[i]`` selects crossings: -1 from + to -, +1 from - to +, 0 both.
 
+The integrator knows no model: it receives the model's vector field and guard functions as
+compiled first-class functions of the signature :data:`SYSTEM_FN` (``f(y, p, out) -> None``),
+declare them with :func:`system_fn`. Because the functions are passed with an explicit type
+(``numba.types.FunctionType``), the integrator and every model's stride compile once and are
+cached on disk like any other numba function.
+
+Every call is bounded: by a time limit in the model's time, by a budget of integrator steps
+(accepted or rejected) and by a wall-clock deadline (checked every :data:`WALL_CHECK_EVERY`
+steps), so that no initial state can make a call run for ever.
+
 Coefficients are scipy's ``DOP853`` tableau (Hairer, Norsett & Wanner, *Solving ODEs I*), with
 its combined 5th/3rd-order error estimator. At the tolerances used here (1e-10 to 1e-12) the 8th
 order takes about a quarter of the steps of a 5th-order method.
@@ -21,11 +31,14 @@ order takes about a quarter of the steps of a 5th-order method.
 
 from __future__ import annotations
 
+import time
+
 import numba as nb
 import numpy as np
+from numba import types as nt
 from scipy.integrate._ivp.rk import DOP853 as _DOP
 
-from bipedlab.passive._systems import guard, rhs
+from bipedlab.passive import _status as S
 
 _NS = _DOP.n_stages  # 12
 _A = np.ascontiguousarray(_DOP.A[:_NS, :_NS], dtype=np.float64)
@@ -36,17 +49,90 @@ _EXP = -1.0 / (_DOP.error_estimator_order + 1.0)
 
 ARM_EPS = 1e-10
 MAX_GUARDS = 8
+#: the wall-clock deadline is checked once per this many integrator steps
+WALL_CHECK_EVERY = 256
 
 #: integrate() status codes
 EVENT = 0
 T_MAX = 1
-FAILED = 2
+FAILED = 2  # step size underflow with finite derivatives
+FAILED_NONFINITE = 3  # step size underflow because the step's error estimate was not finite
+STEP_BUDGET = 4
+WALL_BUDGET = 5
+
+_VEC = nt.float64[::1]
+#: signature of a model's vector field ``rhs(y, p, out)`` and guards ``guard(y, p, out)``
+SYSTEM_FN = nt.void(_VEC, _VEC, _VEC)
+_FN = nt.FunctionType(SYSTEM_FN)
 
 _jit = nb.njit(cache=True)
 
 
+def system_fn(fn):
+    """Compile ``fn(y, p, out)`` (state, parameter vector, output; float64 C arrays) as a model
+    function the integrator accepts (vector field or guards)."""
+    return nb.njit(SYSTEM_FN, cache=True)(fn)
+
+
+class SystemFunction:
+    """A compiled :func:`system_fn` as a first-class function value for calls from Python.
+
+    Passing a numba dispatcher to a compiled function as a ``FunctionType`` argument makes numba
+    look up its address on every call (~30 us each); this holds the address, looked up once,
+    and exposes it through numba's wrapper-address protocol.
+    """
+
+    _numba_type_ = _FN
+
+    def __init__(self, dispatcher) -> None:
+        from numba.experimental.function_type import _get_wrapper_address
+
+        self.dispatcher = dispatcher
+        self._address = _get_wrapper_address(dispatcher, SYSTEM_FN)
+
+    def __wrapper_address__(self) -> int:
+        return self._address
+
+    def signature(self):
+        return SYSTEM_FN
+
+    def __call__(self, y, p, out) -> None:
+        self.dispatcher(y, p, out)
+
+
+def system(*functions) -> tuple[SystemFunction, ...]:
+    """A model's system functions (vector fields and guards, in its stride's argument order), as
+    passed to the stride from Python."""
+    return tuple(SystemFunction(f) for f in functions)
+
+
+def stride_signature(n_functions: int) -> tuple:
+    """Argument types of a model's compiled stride: its ``n_functions`` system functions (vector
+    fields and guards, passed in as first-class functions so that the stride stays cacheable),
+    then ``y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y``."""
+    return (_FN,) * n_functions + (
+        _VEC,  # y0
+        _VEC,  # p
+        nt.float64,  # rtol
+        nt.float64,  # atol
+        nt.float64,  # t_max
+        nt.int64,  # max_steps
+        nt.float64,  # deadline
+        _VEC,  # rec_t
+        nt.float64[:, ::1],  # rec_y
+    )
+
+
 @_jit
-def _rk_step(sys, y, h, p, K, ynew):
+def wall_clock():
+    """``time.perf_counter()`` from compiled code (the clock of the wall-clock deadlines)."""
+    with nb.objmode(t="f8"):
+        t = time.perf_counter()
+    return t
+
+
+@_jit
+def _rk_step(rhs, y, h, p, K, ynew):
     """One DOP853 step of size h from y (K[0] must hold f(y)); fills K[1:13] and ynew."""
     n = y.shape[0]
     tmp = K[_NS]  # scratch: K[12] is overwritten by f(ynew) below
@@ -56,13 +142,13 @@ def _rk_step(sys, y, h, p, K, ynew):
             for j in range(s):
                 acc += _A[s, j] * K[j, i]
             tmp[i] = y[i] + h * acc
-        rhs(sys, tmp, p, K[s])
+        rhs(tmp, p, K[s])
     for i in range(n):
         acc = 0.0
         for j in range(_NS):
             acc += _B[j] * K[j, i]
         ynew[i] = y[i] + h * acc
-    rhs(sys, ynew, p, K[_NS])
+    rhs(ynew, p, K[_NS])
 
 
 @_jit
@@ -80,117 +166,24 @@ def _dense(y, ynew, h, K, theta, out):
 
 
 @_jit
-def integrate(sys, n_guard, dirs, y0, t0, t_max, p, rtol, atol, h0, rec_t, rec_y, rec_n0):
-    """Integrate from ``y0`` at time ``t0`` until a guard event or ``t_max``.
+def end_status(st, on_t_max):
+    """The stride status (``_status`` code) of an :func:`integrate` that ended without an event;
+    ``on_t_max`` is the model's status for reaching the time limit."""
+    if st == T_MAX:
+        return on_t_max
+    if st == STEP_BUDGET:
+        return S.STEP_BUDGET_EXCEEDED
+    if st == WALL_BUDGET:
+        return S.WALL_BUDGET_EXCEEDED
+    return S.INTEGRATION_FAILED
 
-    Args:
-        sys: System id (``bipedlab.passive._systems``): selects ``rhs`` and ``guard``.
-        n_guard: Number of guards.
-        dirs: Crossing direction per guard (-1, 0, +1).
-        y0: Initial state.
-        t0: Initial time.
-        t_max: Time limit (absolute).
-        p: Parameter vector passed to ``rhs`` and ``guard``.
-        rtol, atol: Error tolerances.
-        h0: Initial step (<= 0: choose automatically).
-        rec_t, rec_y: Buffers for accepted steps (times, states); length 0 to record nothing.
-        rec_n0: Index of the first free row in the buffers.
 
-    Returns:
-        (status, t, y, which, rec_n, n_steps): status EVENT/T_MAX/FAILED, final time and state,
-        index of the guard that fired (-1 if none), rows used in the buffers, accepted steps.
-    """
-    n = y0.shape[0]
-    y = y0.copy()
-    K = np.empty((_NS + 1, n))
-    ynew = np.empty(n)
-    yint = np.empty(n)
-    gv = np.empty(MAX_GUARDS)
-    gnew = np.empty(MAX_GUARDS)
-    armed = np.zeros(MAX_GUARDS, dtype=np.bool_)
-    rhs(sys, y, p, K[0])
-    guard(sys, y, p, gv)
-    for i in range(n_guard):
-        armed[i] = _arm(gv[i], dirs[i])
-    t = t0
-    rec_n = rec_n0
-    cap = rec_t.shape[0]
-    if rec_n < cap:
-        rec_t[rec_n] = t
-        rec_y[rec_n, :] = y
-        rec_n += 1
-    if h0 <= 0.0:
-        scale = 0.0
-        for i in range(n):
-            d = abs(K[0, i]) / (atol + rtol * abs(y[i]))
-            scale = max(scale, d)
-        h = 0.01 if scale == 0.0 else min(0.1, 0.01 * (1.0 / scale) ** 0.2)
-    else:
-        h = h0
-    n_steps = 0
-    while True:
-        if t >= t_max:
-            return T_MAX, t, y, -1, rec_n, n_steps
-        if t + h > t_max:
-            h = t_max - t
-            if h < 1e-14:
-                return T_MAX, t, y, -1, rec_n, n_steps
-        if h < 1e-14 * max(1.0, abs(t)):
-            return FAILED, t, y, -1, rec_n, n_steps
-        _rk_step(sys, y, h, p, K, ynew)
-        e5 = 0.0
-        e3 = 0.0
-        for i in range(n):
-            a5 = 0.0
-            a3 = 0.0
-            for j in range(_NS + 1):
-                a5 += _E5[j] * K[j, i]
-                a3 += _E3[j] * K[j, i]
-            sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-            e5 += (a5 / sc) ** 2
-            e3 += (a3 / sc) ** 2
-        if e5 == 0.0 and e3 == 0.0:
-            err = 0.0
-        else:
-            err = abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
-        if not np.isfinite(err):
-            h *= 0.2
-            continue
-        if err > 1.0:
-            h *= max(0.2, 0.9 * err**_EXP)
-            continue
-        # accepted step: look for guard crossings
-        guard(sys, ynew, p, gnew)
-        first = -1
-        first_theta = 2.0
-        for i in range(n_guard):
-            if armed[i] and _crossed(gv[i], gnew[i], dirs[i]):
-                th = _locate(sys, i, y, ynew, h, K, p, gv[i], gnew[i], yint)
-                if th < first_theta:
-                    first_theta = th
-                    first = i
-        if first >= 0:
-            te, ye = _polish(sys, first, y, h, first_theta, K, p)
-            if rec_n < cap:
-                rec_t[rec_n] = t + te
-                rec_y[rec_n, :] = ye
-                rec_n += 1
-            return EVENT, t + te, ye, first, rec_n, n_steps + 1
-        t += h
-        n_steps += 1
-        for i in range(n):
-            y[i] = ynew[i]
-            K[0, i] = K[_NS, i]
-        for i in range(n_guard):
-            gv[i] = gnew[i]
-            if not armed[i]:
-                armed[i] = _arm(gv[i], dirs[i])
-        if rec_n < cap:
-            rec_t[rec_n] = t
-            rec_y[rec_n, :] = y
-            rec_n += 1
-        fac = 5.0 if err == 0.0 else min(5.0, 0.9 * err**_EXP)
-        h *= fac
+#: why an integration failed, by the integrator's last status (``StrideResult.reason``)
+FAILURE_REASONS = {
+    FAILED: "step size underflow (singular configuration?)",
+    FAILED_NONFINITE: "non-finite derivatives or error estimate (the state left the model's "
+    "domain)",
+}
 
 
 @_jit
@@ -212,14 +205,14 @@ def _crossed(g0, g1, d):
 
 
 @_jit
-def _gdense(sys, i, y, ynew, h, K, p, theta, yint, gbuf):
+def _gdense(guard, i, y, ynew, h, K, p, theta, yint, gbuf):
     _dense(y, ynew, h, K, theta, yint)
-    guard(sys, yint, p, gbuf)
+    guard(yint, p, gbuf)
     return gbuf[i]
 
 
 @_jit
-def _locate(sys, i, y, ynew, h, K, p, g0, g1, yint):
+def _locate(guard, i, y, ynew, h, K, p, g0, g1, yint):
     """Root of guard i on the dense output in theta in (0, 1] (Illinois method)."""
     gbuf = np.empty(MAX_GUARDS)
     a, fa = 0.0, g0
@@ -229,7 +222,7 @@ def _locate(sys, i, y, ynew, h, K, p, g0, g1, yint):
     c = b
     for _ in range(200):
         c = (a * fb - b * fa) / (fb - fa)
-        fc = _gdense(sys, i, y, ynew, h, K, p, c, yint, gbuf)
+        fc = _gdense(guard, i, y, ynew, h, K, p, c, yint, gbuf)
         if fc == 0.0 or abs(b - a) < tol:
             break
         if (fc > 0.0) == (fb > 0.0):
@@ -249,36 +242,245 @@ def _locate(sys, i, y, ynew, h, K, p, g0, g1, yint):
 
 
 @_jit
-def _polish(sys, i, y, h, theta, K0, p):
-    """Secant iterations on true RK steps from y so that guard i vanishes at the event state."""
+def _polish(rhs, guard, i, y, h, theta, K0, p, g_start, g_end):
+    """Secant iterations on true RK steps from y so that guard i vanishes at the event state.
+
+    The iterates stay inside the bracket ``(0, h]`` of the accepted step, whose ends have the
+    guard values ``g_start`` (pre-crossing side) and ``g_end``: an iterate the secant would put
+    outside the current bracket is replaced by the bracket's midpoint (the secant alone can jump
+    far outside the step on a nearly flat guard and return an event before the step's start).
+    """
     n = y.shape[0]
     K = np.empty((_NS + 1, n))
     ye = np.empty(n)
     gbuf = np.empty(MAX_GUARDS)
     for i_ in range(n):
         K[0, i_] = K0[0, i_]
+    pre_positive = g_start > 0.0
+    lo, hi = 0.0, h
     s1 = theta * h
-    _rk_step(sys, y, s1, p, K, ye)
-    guard(sys, ye, p, gbuf)
+    _rk_step(rhs, y, s1, p, K, ye)
+    guard(ye, p, gbuf)
     f1 = gbuf[i]
     if f1 == 0.0:
         return s1, ye
+    if (f1 > 0.0) == pre_positive:
+        lo = s1
+    else:
+        hi = s1
     s0 = s1 * (1.0 - 1e-7) if s1 > 0 else 1e-12
-    _rk_step(sys, y, s0, p, K, ye)
-    guard(sys, ye, p, gbuf)
+    _rk_step(rhs, y, s0, p, K, ye)
+    guard(ye, p, gbuf)
     f0 = gbuf[i]
+    if f0 != 0.0 and s0 > lo and s0 < hi:
+        if (f0 > 0.0) == pre_positive:
+            lo = s0
+        else:
+            hi = s0
     for _ in range(8):
         if f1 == f0:
             break
         s2 = s1 - f1 * (s1 - s0) / (f1 - f0)
+        if not (s2 > lo and s2 <= hi):
+            s2 = 0.5 * (lo + hi)
         s0, f0 = s1, f1
         s1 = s2
-        _rk_step(sys, y, s1, p, K, ye)
-        guard(sys, ye, p, gbuf)
+        _rk_step(rhs, y, s1, p, K, ye)
+        guard(ye, p, gbuf)
         f1 = gbuf[i]
+        if f1 != 0.0:
+            if (f1 > 0.0) == pre_positive:
+                lo = max(lo, s1)
+            else:
+                hi = min(hi, s1)
         if abs(f1) < 1e-15 or abs(s1 - s0) < 1e-15:
             break
+    if not (s1 > 0.0 and s1 <= h):  # cannot happen with the bracket; kept as a guarantee
+        s1 = hi
+        _rk_step(rhs, y, s1, p, K, ye)
     return s1, ye
+
+
+_INTEGRATE_SIG = (
+    _FN,  # rhs
+    _FN,  # guard
+    nt.int64,  # n_guard
+    nt.int64[::1],  # dirs
+    _VEC,  # y0
+    nt.float64,  # t0
+    nt.float64,  # t_max
+    _VEC,  # p
+    nt.float64,  # rtol
+    nt.float64,  # atol
+    nt.float64,  # h0
+    _VEC,  # rec_t
+    nt.float64[:, ::1],  # rec_y
+    nt.int64,  # rec_n0
+    nt.int64,  # max_steps
+    nt.float64,  # deadline
+)
+
+
+@nb.njit(_INTEGRATE_SIG, cache=True)
+def integrate(
+    rhs,
+    guard,
+    n_guard,
+    dirs,
+    y0,
+    t0,
+    t_max,
+    p,
+    rtol,
+    atol,
+    h0,
+    rec_t,
+    rec_y,
+    rec_n0,
+    max_steps,
+    deadline,
+):
+    """Integrate from ``y0`` at time ``t0`` until a guard event, ``t_max`` or a budget.
+
+    Args:
+        rhs: The vector field, ``rhs(y, p, out)`` (a :func:`system_fn`).
+        guard: The guard functions, ``guard(y, p, out)`` fills ``out[:n_guard]``.
+        n_guard: Number of guards (<= ``MAX_GUARDS``).
+        dirs: Crossing direction per guard (-1, 0, +1).
+        y0: Initial state.
+        t0: Initial time.
+        t_max: Time limit (absolute).
+        p: Parameter vector passed to ``rhs`` and ``guard``.
+        rtol, atol: Error tolerances.
+        h0: Initial step (<= 0: choose automatically).
+        rec_t, rec_y: Buffers for accepted steps (times, states); length 0 to record nothing.
+        rec_n0: Index of the first free row in the buffers.
+        max_steps: Budget of integrator steps (accepted or rejected) for this call.
+        deadline: Wall-clock deadline (:func:`wall_clock` time; ``inf``: none).
+
+    Returns:
+        (status, t, y, which, rec_n, n_steps): status EVENT / T_MAX / FAILED / FAILED_NONFINITE /
+        STEP_BUDGET / WALL_BUDGET, final time and state, index of the guard that fired (-1 if
+        none), rows used in the buffers, steps taken (accepted or rejected).
+    """
+    n = y0.shape[0]
+    y = y0.copy()
+    K = np.empty((_NS + 1, n))
+    ynew = np.empty(n)
+    yint = np.empty(n)
+    gv = np.empty(MAX_GUARDS)
+    gnew = np.empty(MAX_GUARDS)
+    armed = np.zeros(MAX_GUARDS, dtype=np.bool_)
+    rhs(y, p, K[0])
+    guard(y, p, gv)
+    for i in range(n_guard):
+        armed[i] = _arm(gv[i], dirs[i])
+    t = t0
+    rec_n = rec_n0
+    cap = rec_t.shape[0]
+    if rec_n < cap:
+        rec_t[rec_n] = t
+        rec_y[rec_n, :] = y
+        rec_n += 1
+    if h0 <= 0.0:
+        scale = 0.0
+        for i in range(n):
+            d = abs(K[0, i]) / (atol + rtol * abs(y[i]))
+            scale = max(scale, d)
+        h = 0.01 if scale == 0.0 else min(0.1, 0.01 * (1.0 / scale) ** 0.2)
+    else:
+        h = h0
+    n_steps = 0
+    finite = True
+    while True:
+        if t >= t_max:
+            return T_MAX, t, y, -1, rec_n, n_steps
+        if t + h > t_max:
+            h = t_max - t
+            if h < 1e-14:
+                return T_MAX, t, y, -1, rec_n, n_steps
+        if not h >= 1e-14 * max(1.0, abs(t)):  # also catches h = nan
+            return (FAILED if finite else FAILED_NONFINITE), t, y, -1, rec_n, n_steps
+        if n_steps >= max_steps:
+            return STEP_BUDGET, t, y, -1, rec_n, n_steps
+        if n_steps % WALL_CHECK_EVERY == WALL_CHECK_EVERY - 1 and wall_clock() > deadline:
+            return WALL_BUDGET, t, y, -1, rec_n, n_steps
+        n_steps += 1
+        _rk_step(rhs, y, h, p, K, ynew)
+        e5 = 0.0
+        e3 = 0.0
+        for i in range(n):
+            a5 = 0.0
+            a3 = 0.0
+            for j in range(_NS + 1):
+                a5 += _E5[j] * K[j, i]
+                a3 += _E3[j] * K[j, i]
+            sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            e5 += (a5 / sc) ** 2
+            e3 += (a3 / sc) ** 2
+        if e5 == 0.0 and e3 == 0.0:
+            err = 0.0
+        else:
+            err = abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
+        if not np.isfinite(err):
+            finite = False
+            h *= 0.2
+            continue
+        finite = True
+        if err > 1.0:
+            h *= max(0.2, 0.9 * err**_EXP)
+            continue
+        # accepted step: look for guard crossings
+        guard(ynew, p, gnew)
+        first = -1
+        first_theta = 2.0
+        for i in range(n_guard):
+            if armed[i] and _crossed(gv[i], gnew[i], dirs[i]):
+                th = _locate(guard, i, y, ynew, h, K, p, gv[i], gnew[i], yint)
+                if th < first_theta:
+                    first_theta = th
+                    first = i
+        if first >= 0:
+            te, ye = _polish(rhs, guard, first, y, h, first_theta, K, p, gv[first], gnew[first])
+            if rec_n < cap:
+                rec_t[rec_n] = t + te
+                rec_y[rec_n, :] = ye
+                rec_n += 1
+            return EVENT, t + te, ye, first, rec_n, n_steps
+        t += h
+        for i in range(n):
+            y[i] = ynew[i]
+            K[0, i] = K[_NS, i]
+        for i in range(n_guard):
+            gv[i] = gnew[i]
+            if not armed[i]:
+                armed[i] = _arm(gv[i], dirs[i])
+        if rec_n < cap:
+            rec_t[rec_n] = t
+            rec_y[rec_n, :] = y
+            rec_n += 1
+        fac = 5.0 if err == 0.0 else min(5.0, 0.9 * err**_EXP)
+        h *= fac
+
+
+@_jit
+def solve2(a00, a01, a11, b0, b1):
+    """Solve the symmetric 2x2 system ``[[a00, a01], [a01, a11]] x = b`` (Cramer's rule)."""
+    det = a00 * a11 - a01 * a01
+    return (b0 * a11 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det
+
+
+@_jit
+def solve3(a00, a01, a02, a11, a12, a22, b0, b1, b2):
+    """Solve a symmetric 3x3 system by Cramer's rule."""
+    c00 = a11 * a22 - a12 * a12
+    c01 = a12 * a02 - a01 * a22
+    c02 = a01 * a12 - a11 * a02
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    x0 = (b0 * c00 + b1 * c01 + b2 * c02) / det
+    x1 = (b0 * c01 + b1 * (a00 * a22 - a02 * a02) + b2 * (a01 * a02 - a00 * a12)) / det
+    x2 = (b0 * c02 + b1 * (a02 * a01 - a00 * a12) + b2 * (a00 * a11 - a01 * a01)) / det
+    return x0, x1, x2
 
 
 @_jit

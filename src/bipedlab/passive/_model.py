@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -18,11 +20,27 @@ import numpy as np
 
 from bipedlab._errors import ParameterError, StateError
 from bipedlab._params import check_range
+from bipedlab.passive._integrate import FAILURE_REASONS
 from bipedlab.passive._status import CODES, Status
 
 #: default integrator tolerances (relative, absolute) for strides and for Jacobians
 RTOL, ATOL = 1e-10, 1e-12
 JAC_RTOL, JAC_ATOL = 1e-12, 1e-13
+
+#: default budget of integrator steps (accepted or rejected) per stride. A gait's stride takes
+#: 20 to 300 steps at the tolerances used here (rtol 1e-10 to 1e-12); 20 000 leaves a factor of
+#: more than 60 for slow, far-from-gait strides and bounds a stride to ~0.1 s of computing.
+MAX_STEPS_PER_STRIDE = 20_000
+#: default wall-clock budget per stride [s]; a backstop behind the step budget (a stride within
+#: the step budget takes < 0.2 s even on a loaded 2-core machine)
+WALL_BUDGET_PER_STRIDE = 5.0
+#: initial states are accepted with |angle| <= MAX_ANGLE [rad] (a full turn either way) ...
+MAX_ANGLE = math.pi
+#: ... and |rate| <= MAX_RATE_FACTOR * sqrt(g / l) (l: leg length; 1 in the simplest walker's
+#: units). Walking gaits have rates below ~3 sqrt(g/l); a rate of 100 sqrt(g/l) is a kinetic
+#: energy of 5000 m g l, two orders of magnitude beyond anything that can walk, and keeps every
+#: stride within the step budget.
+MAX_RATE_FACTOR = 100.0
 
 
 @dataclass(frozen=True)
@@ -39,6 +57,8 @@ class StrideResult:
         t_knee: Time of knee strike (kneed walker), or ``None``.
         times, states: Recorded trajectory (accepted integrator steps and event points, states
             in the pre-relabelling leg numbering), when asked for.
+        n_steps: Integrator steps taken (accepted or rejected).
+        reason: Why the integration failed (``INTEGRATION_FAILED``), else ``""``.
     """
 
     status: Status
@@ -49,21 +69,35 @@ class StrideResult:
     t_knee: float | None = None
     times: np.ndarray | None = None
     states: np.ndarray | None = None
+    n_steps: int = 0
+    reason: str = ""
+
+    @property
+    def message(self) -> str:
+        """What the status means (with the reason of a failed integration)."""
+        return f"{self.status.message}: {self.reason}" if self.reason else self.status.message
 
 
 @dataclass(frozen=True)
 class SimulationResult:
     """A run of strides.
 
+    The status and the stride count always agree: ``WALKING`` if and only if every requested
+    stride completed; otherwise the status is how the first failing stride ended.
+
     Attributes:
         status: Status of the last stride (``WALKING`` if all strides completed).
         strides_completed: Number of heel strikes.
-        final_state: State after the last completed heel strike (or where the run stopped).
+        final_state: State after the last completed heel strike, or where the failing stride
+            stopped (if that state is finite).
         states: State after each heel strike, shape ``(strides_completed + 1, n)`` including the
-            initial state.
-        periods, step_lengths: Per completed stride.
+            initial state; ``(0, n)`` when run with ``record=False``.
+        periods, step_lengths: Per completed stride (each period > 0); empty with
+            ``record=False``.
         time_of_failure: Time since the start when a failing stride ended, else ``None``.
-        message: What the status means.
+        message: What the status means (with the reason of a failed integration).
+        total_time: Sum of the completed strides' periods.
+        total_distance: Sum of the completed strides' step lengths.
     """
 
     status: Status
@@ -74,6 +108,19 @@ class SimulationResult:
     step_lengths: np.ndarray
     time_of_failure: float | None
     message: str
+    total_time: float = 0.0
+    total_distance: float = 0.0
+
+    @property
+    def mean_period(self) -> float | None:
+        """Mean period of the completed strides (``None`` if none completed)."""
+        return self.total_time / self.strides_completed if self.strides_completed else None
+
+    @property
+    def mean_step_length(self) -> float | None:
+        """Mean step length of the completed strides (``None`` if none completed)."""
+        n = self.strides_completed
+        return self.total_distance / n if n else None
 
 
 @dataclass(frozen=True)
@@ -111,13 +158,25 @@ class Gait:
 
 
 @dataclass(frozen=True)
-class GaitNotFound:
-    """Newton did not converge (a result, not an error)."""
+class GaitSearchFailure:
+    """The result of a gait search that found no gait (Newton did not converge, or a stride
+    from an iterate failed): a result with the reason, not an exception.
+
+    Attributes:
+        model: The model's name.
+        slope: Slope angle [rad].
+        reason: Why no gait was found.
+        last_section: The last Newton iterate (section coordinates).
+    """
 
     model: str
     slope: float
     reason: str
     last_section: np.ndarray
+
+
+#: deprecated alias of :class:`GaitSearchFailure` (the old name read like an exception)
+GaitNotFound = GaitSearchFailure
 
 
 class PassiveModel:
@@ -139,6 +198,9 @@ class PassiveModel:
     length_unit: ClassVar[str] = "m"
     #: maximum duration of one stride before TIMEOUT, in the model's time unit
     stride_time_limit: ClassVar[float] = 10.0
+    #: default budgets per stride (overridable per call): integrator steps, wall-clock seconds
+    max_steps_per_stride: ClassVar[int] = MAX_STEPS_PER_STRIDE
+    wall_budget_per_stride: ClassVar[float] = WALL_BUDGET_PER_STRIDE
 
     def __init__(self, params: Any, *, name: str | None = None) -> None:
         self.params = params
@@ -163,15 +225,18 @@ class PassiveModel:
         return dataclasses.asdict(self.params)
 
     # --- to implement -----------------------------------------------------------------------
-    def _stride_fn(self, y0, p, rtol, atol, t_max, rec_t, rec_y) -> tuple:
-        """The model's compiled stride: returns (code, state, t, step, scuffs, rows, t_knee)."""
+    def _stride_fn(self, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y) -> tuple:
+        """The model's compiled stride: returns (code, state, t, step, scuffs, rows, t_knee,
+        steps, integrator status)."""
         raise NotImplementedError
 
-    def _stride_raw(self, y0: np.ndarray, rtol: float, atol: float, rec: int) -> tuple:
-        rec_t = np.empty(rec)
-        rec_y = np.empty((rec, len(self.state_names)))
-        out = self._stride_fn(y0, self._p, rtol, atol, self.stride_time_limit, rec_t, rec_y)
-        return (*out, rec_t, rec_y)
+    #: the model's compiled system functions (vector fields, guards), passed to its stride
+    _system: ClassVar[tuple] = ()
+
+    def rate_scale(self) -> float:
+        """``sqrt(g / l)`` in the model's rate unit (l: leg length), the scale of the initial
+        rates accepted by :meth:`check_physical_state`."""
+        raise NotImplementedError
 
     def to_state(self, section: np.ndarray) -> np.ndarray:
         """Full post-heel-strike state from section coordinates."""
@@ -195,7 +260,7 @@ class PassiveModel:
 
     # --- strides ----------------------------------------------------------------------------
     def check_state(self, state: Any, *, name: str = "state") -> np.ndarray:
-        """A validated copy of a full state vector."""
+        """A validated copy of a full state vector (right length, finite)."""
         try:
             x = np.array(state, dtype=float).reshape(-1)
         except (TypeError, ValueError):
@@ -208,88 +273,233 @@ class PassiveModel:
             )
         return x
 
+    def state_bounds(self) -> np.ndarray:
+        """Largest accepted |value| of each state entry: :data:`MAX_ANGLE` for the angles (the
+        first half of every model's state), ``MAX_RATE_FACTOR * sqrt(g/l)`` for the rates."""
+        n = len(self.state_names)
+        rate = MAX_RATE_FACTOR * self.rate_scale()
+        return np.array([MAX_ANGLE] * (n // 2) + [rate] * (n - n // 2))
+
+    def check_physical_state(self, state: Any, *, name: str = "state") -> np.ndarray:
+        """:meth:`check_state`, and every entry within :meth:`state_bounds` (a state beyond
+        them is not a walker's state: rejected before integrating)."""
+        bounds = self.__dict__.get("_bounds")
+        if bounds is None:
+            bounds = self.__dict__["_bounds"] = self.state_bounds()
+        try:
+            x = np.array(state, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            x = None
+        if x is not None and x.shape == bounds.shape and (np.abs(x) <= bounds).all():
+            return x  # the fast path: right length, finite, within the bounds
+        x = self.check_state(state, name=name)
+        bad = np.abs(x) > bounds
+        if bad.any():
+            i = int(np.argmax(bad))
+            unit = "rad" if i < len(x) // 2 else f"rad/{self.time_unit}"
+            raise StateError(
+                name,
+                f"|{self.state_names[i]}| <= {bounds[i]:.6g} {unit} (angles within pi, rates "
+                f"within {MAX_RATE_FACTOR:g} sqrt(g/l))",
+                [float(v) for v in x],
+            )
+        return x
+
     def stride(
-        self, state: Any, *, rtol: float = RTOL, atol: float = ATOL, record: bool = False
+        self,
+        state: Any,
+        *,
+        rtol: float = RTOL,
+        atol: float = ATOL,
+        record: bool = False,
+        max_steps: int | None = None,
+        wall_budget: float | None = None,
     ) -> StrideResult:
         """Integrate one stride from a state just after heel strike.
 
         Args:
-            state: Full state (see :attr:`state_names`).
+            state: Full state (see :attr:`state_names`), within :meth:`state_bounds`.
             rtol: Relative tolerance of the integrator.
             atol: Absolute tolerance of the integrator.
             record: Keep the trajectory (accepted steps and events).
+            max_steps: Budget of integrator steps (default :attr:`max_steps_per_stride`).
+            wall_budget: Wall-clock budget [s] (default :attr:`wall_budget_per_stride`).
         """
-        y0 = self.check_state(state)
+        y0 = self.check_physical_state(state)
         check_range("rtol", rtol, 1e-14, 1e-2)
         check_range("atol", atol, 1e-16, 1e-2)
-        out = self._stride_raw(y0, rtol, atol, 20000 if record else 0)
-        code, y1, t_end, step, scuffs, rec_n, t_knee, rec_t, rec_y = out
+        steps, wall = self._budgets(max_steps, wall_budget)
+        return self._stride(y0, rtol, atol, record, steps, wall)
+
+    def _budgets(self, max_steps: int | None, wall_budget: float | None) -> tuple[int, float]:
+        from bipedlab._params import check_int
+
+        if max_steps is None and wall_budget is None:
+            return self.max_steps_per_stride, self.wall_budget_per_stride
+        steps = self.max_steps_per_stride if max_steps is None else max_steps
+        wall = self.wall_budget_per_stride if wall_budget is None else wall_budget
+        steps = check_int("max_steps", steps, 1, 10**9)
+        wall = check_range("wall_budget", wall, 0.0, lo_open=True, unit="s")
+        return steps, wall
+
+    def _stride(
+        self,
+        y0: np.ndarray,
+        rtol: float,
+        atol: float,
+        record: bool = False,
+        max_steps: int = MAX_STEPS_PER_STRIDE,
+        wall_budget: float = WALL_BUDGET_PER_STRIDE,
+    ) -> StrideResult:
+        """One stride from a checked state, within the budgets."""
+        if record:
+            rec_t = np.empty(20000)
+            rec_y = np.empty((20000, len(self.state_names)))
+        else:
+            rec_t, rec_y = _NO_ROWS, self.__dict__.get("_no_rows")
+            if rec_y is None:
+                rec_y = self.__dict__["_no_rows"] = np.empty((0, len(self.state_names)))
+        deadline = time.perf_counter() + wall_budget
+        try:
+            out = self._stride_fn(
+                *self._system,
+                y0,
+                self._p,
+                rtol,
+                atol,
+                self.stride_time_limit,
+                max_steps,
+                deadline,
+                rec_t,
+                rec_y,
+            )
+        except ZeroDivisionError:
+            return StrideResult(
+                status=Status.INTEGRATION_FAILED,
+                state=y0.copy(),
+                period=0.0,
+                step_length=0.0,
+                reason="division by zero in the compiled dynamics (singular mass matrix)",
+            )
+        code, y1, t_end, step, scuffs, rec_n, t_knee, n_steps, integ = out
         status = CODES[int(code)]
+        reason = FAILURE_REASONS.get(int(integ), "") if status is Status.INTEGRATION_FAILED else ""
+        if status is Status.INTEGRATION_FAILED and not reason:
+            reason = "integrator failure"
+        if status.ok and not (t_end > 0.0 and math.isfinite(t_end)):
+            status, reason = Status.INTEGRATION_FAILED, f"non-positive stride period {t_end!r}"
+        if not np.isfinite(y1).all():
+            status, reason = Status.INTEGRATION_FAILED, "non-finite state at the end of the stride"
         return StrideResult(
             status=status,
-            state=np.array(y1),
+            state=y1,
             period=float(t_end),
             step_length=float(step),
             scuffs=int(scuffs),
             t_knee=float(t_knee) if t_knee >= 0 else None,
             times=rec_t[:rec_n].copy() if record else None,
             states=rec_y[:rec_n].copy() if record else None,
+            n_steps=int(n_steps),
+            reason=reason,
         )
 
     def stride_map(
         self, section: np.ndarray, *, rtol: float = RTOL, atol: float = ATOL
     ) -> tuple[Status, np.ndarray, StrideResult]:
-        """The stride (Poincaré) map in section coordinates."""
-        res = self.stride(self.to_state(section), rtol=rtol, atol=atol)
+        """The stride (Poincaré) map in section coordinates (default budgets; no physical-range
+        check, so that Newton iterates and basin cells far out end as failed strides)."""
+        x = self.check_state(self.to_state(section))
+        res = self._stride(
+            x, rtol, atol, False, self.max_steps_per_stride, self.wall_budget_per_stride
+        )
         return res.status, self.to_section(res.state), res
 
     def simulate(
-        self, state: Any = None, *, strides: int = 10, rtol: float = RTOL, atol: float = ATOL
+        self,
+        state: Any = None,
+        *,
+        strides: int = 10,
+        rtol: float = RTOL,
+        atol: float = ATOL,
+        max_steps: int | None = None,
+        wall_budget: float | None = None,
+        record: bool = True,
+        progress: Callable[[int], None] | None = None,
     ) -> SimulationResult:
         """Run strides from ``state`` (default: this model's gait) until one fails or ``strides``.
 
+        Every stride is bounded by ``max_steps`` integrator steps and ``wall_budget`` seconds; a
+        stride that exceeds them ends the run with ``STEP_BUDGET_EXCEEDED`` /
+        ``WALL_BUDGET_EXCEEDED``.
+
         Args:
-            state: Full state just after heel strike; ``None`` finds the gait first.
+            state: Full state just after heel strike, within :meth:`state_bounds` (else a
+                :class:`~bipedlab.StateError` naming ``state``); ``None`` finds the gait first.
             strides: Number of strides, >= 1.
             rtol, atol: Integrator tolerances.
+            max_steps: Integrator steps per stride (default :attr:`max_steps_per_stride`).
+            wall_budget: Wall-clock seconds per stride (default :attr:`wall_budget_per_stride`).
+            record: Keep the state, period and step length of every stride (memory grows with
+                ``strides``); ``False`` keeps only the final state and the totals.
+            progress: Called with the number of completed strides, at most ~10 times a second
+                and once at the end.
         """
         from bipedlab._params import check_int
 
         n = check_int("strides", strides, 1, 10_000_000)
+        check_range("rtol", rtol, 1e-14, 1e-2)
+        check_range("atol", atol, 1e-16, 1e-2)
+        steps_budget, wall = self._budgets(max_steps, wall_budget)
         if state is None:
             gait = self.find_gait()
-            if isinstance(gait, GaitNotFound):
+            if isinstance(gait, GaitSearchFailure):
                 raise ParameterError(
                     "state", "a state (no default gait was found)", None, hint=gait.reason
                 )
             state = gait.state
-        x = self.check_state(state)
-        states = [x]
-        periods, steps = [], []
+        x = self.check_physical_state(state)
+        dim = len(self.state_names)
+        rec = _Rows(dim + 2) if record else None
+        if rec is not None:
+            rec.append(np.concatenate([x, [np.nan, np.nan]]))
         status = Status.WALKING
+        message = status.message
         t_total = 0.0
+        distance = 0.0
         fail_t = None
+        done = 0
+        last_report = time.perf_counter()
         for _ in range(n):
-            r = self.stride(x, rtol=rtol, atol=atol)
+            r = self._stride(x, rtol, atol, False, steps_budget, wall)
             if not r.status.ok:
-                status = r.status
-                fail_t = t_total + r.period
-                x = r.state
+                status, message = r.status, r.message
+                fail_t = t_total + max(r.period, 0.0)
+                if np.all(np.isfinite(r.state)):
+                    x = r.state
                 break
             t_total += r.period
+            distance += r.step_length
             x = r.state
-            states.append(x)
-            periods.append(r.period)
-            steps.append(r.step_length)
+            done += 1
+            if rec is not None:
+                rec.append(np.concatenate([x, [r.period, r.step_length]]))
+            if progress is not None and time.perf_counter() - last_report > 0.1:
+                progress(done)
+                last_report = time.perf_counter()
+        if progress is not None:
+            progress(done)
+        table = rec.array() if rec is not None else np.empty((0, dim + 2))
         return SimulationResult(
             status=status,
-            strides_completed=len(periods),
+            strides_completed=done,
             final_state=np.array(x),
-            states=np.array(states),
-            periods=np.array(periods),
-            step_lengths=np.array(steps),
+            states=table[:, :dim].copy(),
+            periods=table[1:, dim].copy(),
+            step_lengths=table[1:, dim + 1].copy(),
             time_of_failure=fail_t,
-            message=status.message,
+            message=message,
+            total_time=t_total,
+            total_distance=distance,
         )
 
     # --- gait analysis ----------------------------------------------------------------------
@@ -319,7 +529,7 @@ class PassiveModel:
 
     def find_gait(
         self, guess: Any = None, *, tol: float = 1e-11, max_iter: int = 30
-    ) -> Gait | GaitNotFound:
+    ) -> Gait | GaitSearchFailure:
         """Period-1 gait by Newton's method on the stride map in section coordinates.
 
         Args:
@@ -329,7 +539,7 @@ class PassiveModel:
             max_iter: Iteration limit.
 
         Returns:
-            A :class:`Gait`, or :class:`GaitNotFound` with the reason.
+            A :class:`Gait`, or :class:`GaitSearchFailure` with the reason.
         """
         if guess is None:
             first = self._newton(np.asarray(self.default_guess(), dtype=float), tol, max_iter)
@@ -355,13 +565,13 @@ class PassiveModel:
         """Section coordinates tried (by simulation, then Newton) when the default guess fails."""
         return []
 
-    def _newton(self, z: np.ndarray, tol: float, max_iter: int) -> Gait | GaitNotFound:
+    def _newton(self, z: np.ndarray, tol: float, max_iter: int) -> Gait | GaitSearchFailure:
         n_it = 0
         try:
             for n_it in range(1, max_iter + 1):  # noqa: B007 - n_it is reported after the loop
                 st, fz, _ = self.stride_map(z, rtol=JAC_RTOL, atol=JAC_ATOL)
                 if not st.ok:
-                    return GaitNotFound(
+                    return GaitSearchFailure(
                         self.name, self.slope, f"stride from the iterate ended: {st.value}", z
                     )
                 r = fz - z
@@ -370,7 +580,7 @@ class PassiveModel:
                 try:
                     dz = np.linalg.solve(A, -r)
                 except np.linalg.LinAlgError:
-                    return GaitNotFound(self.name, self.slope, "singular Newton matrix", z)
+                    return GaitSearchFailure(self.name, self.slope, "singular Newton matrix", z)
                 # damp steps that leave the domain where strides succeed
                 lam = 1.0
                 for _ in range(12):
@@ -382,23 +592,23 @@ class PassiveModel:
                 if np.max(np.abs(lam * dz)) < tol and np.max(np.abs(r)) < 1e3 * tol:
                     break
             else:
-                return GaitNotFound(
+                return GaitSearchFailure(
                     self.name, self.slope, f"Newton did not converge in {max_iter} iterations", z
                 )
         except _StrideFailed as exc:
-            return GaitNotFound(self.name, self.slope, str(exc), z)
+            return GaitSearchFailure(self.name, self.slope, str(exc), z)
         return self._gait_at(z, n_it)
 
-    def _gait_at(self, z: np.ndarray, n_it: int) -> Gait | GaitNotFound:
+    def _gait_at(self, z: np.ndarray, n_it: int) -> Gait | GaitSearchFailure:
         st, fz, res = self.stride_map(z, rtol=JAC_RTOL, atol=JAC_ATOL)
         if not st.ok:
-            return GaitNotFound(
+            return GaitSearchFailure(
                 self.name, self.slope, f"stride at the solution ended: {st.value}", z
             )
         try:
             J = self.stride_jacobian(z)
         except _StrideFailed as exc:
-            return GaitNotFound(self.name, self.slope, str(exc), z)
+            return GaitSearchFailure(self.name, self.slope, str(exc), z)
         mult = self.multipliers_from_jacobian(J)
         return Gait(
             model=self.name,
@@ -454,8 +664,46 @@ class PassiveModel:
         }
 
 
+_NO_ROWS = np.empty(0)  # recording buffer of a stride that records nothing (never written)
+
+
 class _StrideFailed(Exception):
     pass
+
+
+class _Rows:
+    """A growing float table (amortised doubling): a few bytes per row, not a Python object."""
+
+    def __init__(self, width: int) -> None:
+        self._a = np.empty((64, width))
+        self._n = 0
+
+    def append(self, row: np.ndarray) -> None:
+        if self._n == self._a.shape[0]:
+            self._a = np.concatenate([self._a, np.empty_like(self._a)])
+        self._a[self._n] = row
+        self._n += 1
+
+    def array(self) -> np.ndarray:
+        return self._a[: self._n]
+
+
+#: physical parameter bounds shared by the models: masses [kg], lengths [m], gravity [m/s^2]
+MAX_MASS = 1e6
+MAX_LENGTH = 1e3
+MAX_GRAVITY = 1e3
+#: largest ratio between two masses of one walker: beyond ~1e16 the mass matrix is singular in
+#: double precision (a compass gait with m_h = 1e18 kg, m = 5 kg divided by zero); 1e6 keeps its
+#: condition number below ~1e6, and a walker with a hip a million times heavier than its legs is
+#: the simplest walker (use that model)
+MAX_MASS_RATIO = 1e6
+
+
+def mass_ratio_field(name: str, heavy: float, light: float) -> None:
+    """Check that two masses of one walker are within :data:`MAX_MASS_RATIO` of each other."""
+    if light > 0.0 and heavy > 0.0:
+        ratio = max(heavy / light, light / heavy)
+        check_range(name, ratio, 1.0, MAX_MASS_RATIO)
 
 
 def slope_field(value: float) -> float:
@@ -463,4 +711,12 @@ def slope_field(value: float) -> float:
     return check_range("slope", value, 0.0, math.pi / 2, hi_open=True, unit="rad")
 
 
-__all__ = ["Gait", "GaitNotFound", "PassiveModel", "SimulationResult", "StrideResult", "field"]
+__all__ = [
+    "Gait",
+    "GaitNotFound",
+    "GaitSearchFailure",
+    "PassiveModel",
+    "SimulationResult",
+    "StrideResult",
+    "field",
+]

@@ -20,6 +20,8 @@ class Status(StrEnum):
     TRAILING_LEG_STUCK = "trailing_leg_stuck"
     TIMEOUT = "timeout"
     INTEGRATION_FAILED = "integration_failed"
+    STEP_BUDGET_EXCEEDED = "step_budget_exceeded"
+    WALL_BUDGET_EXCEEDED = "wall_budget_exceeded"
 
     @property
     def ok(self) -> bool:
@@ -44,7 +46,11 @@ _MESSAGES = {
     Status.TRAILING_LEG_STUCK: "after heel strike the trailing foot would move into the ground "
     "(no lift-off: double support, not modelled)",
     Status.TIMEOUT: "no heel strike within the stride time limit",
-    Status.INTEGRATION_FAILED: "the integrator's step size underflowed (singular configuration?)",
+    Status.INTEGRATION_FAILED: "the integration failed",
+    Status.STEP_BUDGET_EXCEEDED: "no heel strike within the stride's budget of integrator steps "
+    "(a state far from any gait, e.g. very fast rates; raise max_steps to go on)",
+    Status.WALL_BUDGET_EXCEEDED: "no heel strike within the stride's wall-clock budget "
+    "(raise wall_budget to go on)",
 }
 
 #: status codes used by the compiled stride functions
@@ -57,6 +63,9 @@ CODES = (
     Status.TRAILING_LEG_STUCK,
     Status.TIMEOUT,
     Status.INTEGRATION_FAILED,
+    Status.STEP_BUDGET_EXCEEDED,
+    Status.WALL_BUDGET_EXCEEDED,
 )
 WALKING, FELL_FORWARD, FELL_BACKWARD, KNEE_NEVER_LOCKED, SWING_FOOT_HIT_EARLY = 0, 1, 2, 3, 4
 TRAILING_LEG_STUCK, TIMEOUT, INTEGRATION_FAILED = 5, 6, 7
+STEP_BUDGET_EXCEEDED, WALL_BUDGET_EXCEEDED = 8, 9

@@ -60,10 +60,9 @@ def cell_outcome(
     """Simulate up to ``strides`` strides from section coordinates ``z0``."""
     z = z0
     for _ in range(strides):
-        r = model.stride(model.to_state(z), rtol=rtol, atol=atol)
-        if not r.status.ok:
-            return CODES.index(r.status)
-        z = model.to_section(r.state)
+        st, z, _ = model.stride_map(z, rtol=rtol, atol=atol)
+        if not st.ok:
+            return CODES.index(st)
         if np.max(np.abs(z - z_star)) < tol:
             return CONVERGED
     return WALKING_NOT_CONVERGED

@@ -17,15 +17,31 @@ import numpy as np
 
 from bipedlab._params import check_range
 from bipedlab.passive import _status as S
-from bipedlab.passive._generated import compass as gen
-from bipedlab.passive._integrate import EVENT, FAILED, impact_kkt, integrate
-from bipedlab.passive._model import PassiveModel, slope_field
-from bipedlab.passive._systems import (
-    COMPASS,
+from bipedlab.passive._events import (
     CROSS_FELL_BACKWARD,
     CROSS_HEEL_STRIKE,
     CROSS_SCUFF,
     classify_foot_crossing,
+)
+from bipedlab.passive._generated import compass as gen
+from bipedlab.passive._generated.compass import P_A, P_B, P_GAMMA
+from bipedlab.passive._integrate import (
+    EVENT,
+    end_status,
+    impact_kkt,
+    integrate,
+    solve2,
+    stride_signature,
+    system,
+    system_fn,
+)
+from bipedlab.passive._model import (
+    MAX_GRAVITY,
+    MAX_LENGTH,
+    MAX_MASS,
+    PassiveModel,
+    mass_ratio_field,
+    slope_field,
 )
 
 _jit = nb.njit(cache=True)
@@ -36,13 +52,15 @@ class CompassParams:
     """Compass-gait parameters.
 
     Attributes:
-        m_h: Hip mass [kg], > 0.
-        m: Mass of each leg [kg], > 0.
-        a: Distance from foot to leg CoM [m], > 0.
-        b: Distance from leg CoM to hip [m], >= 0.
+        m_h: Hip mass [kg], in (0, 1e6].
+        m: Mass of each leg [kg], in (0, 1e6]; ``m_h`` and ``m`` within a factor 1e6 of each
+            other (beyond ~1e16 the mass matrix is singular in double precision).
+        a: Distance from foot to leg CoM [m], in (0, 1e3].
+        b: Distance from leg CoM to hip [m], in [0, 1e3].
         slope: Slope angle [rad], in [0, pi/2).
-        g: Gravity [m/s^2], > 0.
-        I: Leg moment of inertia about its CoM [kg m^2], >= 0 (0: point mass legs).
+        g: Gravity [m/s^2], in (0, 1e3].
+        I: Leg moment of inertia about its CoM [kg m^2], >= 0 (0: point mass legs); the swing
+            leg's inertia about the hip ``m b^2 + I`` must be > 0.
     """
 
     m_h: float = 10.0
@@ -54,13 +72,21 @@ class CompassParams:
     I: float = 0.0
 
     def __post_init__(self) -> None:
-        check_range("m_h", self.m_h, 0.0, lo_open=True, unit="kg")
-        check_range("m", self.m, 0.0, lo_open=True, unit="kg")
-        check_range("a", self.a, 0.0, lo_open=True, unit="m")
-        check_range("b", self.b, 0.0, unit="m")
+        check_range("m_h", self.m_h, 0.0, MAX_MASS, lo_open=True, unit="kg")
+        check_range("m", self.m, 0.0, MAX_MASS, lo_open=True, unit="kg")
+        mass_ratio_field("m_h / m (mass ratio)", self.m_h, self.m)
+        check_range("a", self.a, 0.0, MAX_LENGTH, lo_open=True, unit="m")
+        check_range("b", self.b, 0.0, MAX_LENGTH, unit="m")
         slope_field(self.slope)
-        check_range("g", self.g, 0.0, lo_open=True, unit="m/s^2")
+        check_range("g", self.g, 0.0, MAX_GRAVITY, lo_open=True, unit="m/s^2")
         check_range("I", self.I, 0.0, unit="kg m^2")
+        check_range(
+            "m b^2 + I (swing leg inertia about the hip)",
+            self.m * self.b**2 + self.I,
+            0.0,
+            lo_open=True,
+            unit="kg m^2",
+        )
 
     @property
     def leg_length(self) -> float:
@@ -74,7 +100,35 @@ class CompassParams:
         return cls(m_h=10.0, m=5.0, a=0.5, b=0.5, slope=math.radians(3.0), g=9.81, I=0.0)
 
     def vector(self) -> np.ndarray:
-        return np.array([self.g, self.slope, self.m_h, self.m, self.a, self.b, self.I])
+        """The parameter vector ``p`` of the compiled code, in ``gen.PARAM_NAMES`` order."""
+        v = {"gamma": self.slope, **{n: getattr(self, n) for n in ("g", "m_h", "m", "a", "b", "I")}}
+        return np.array([v[n] for n in gen.PARAM_NAMES])
+
+
+# --- the model's hybrid system: vector field, guards, reset -----------------------------------
+
+#: guards: 0 swing-foot height (either direction), 1 hip above 0.2 leg lengths (downwards)
+GUARD_FOOT, GUARD_HIP = 0, 1
+N_GUARDS = 2
+
+
+@system_fn
+def rhs(y, p, out):
+    """Swing phase: ``M(q) qdd = -h(q, qd)`` (generated from the Lagrangian)."""
+    M00, M01, M11, h0, h1 = gen.swing_mh(y[:2], y[2:], p)
+    a0, a1 = solve2(M00, M01, M11, -h0, -h1)
+    out[0] = y[2]
+    out[1] = y[3]
+    out[2] = a0
+    out[3] = a1
+
+
+@system_fn
+def guard(y, p, out):
+    L = p[P_A] + p[P_B]
+    gam = p[P_GAMMA]
+    out[GUARD_FOOT] = L * (math.cos(y[0] + gam) - math.cos(y[1] + gam))  # swing foot height
+    out[GUARD_HIP] = L * math.cos(y[0] + gam) - 0.2 * L
 
 
 @_jit
@@ -91,8 +145,8 @@ def heel_strike(y, p):
     qdm[2] = y[2]
     qdm[3] = y[3]
     qdp, _ = impact_kkt(De, E, qdm)
-    L = p[4] + p[5]
-    gam = p[1]
+    L = p[P_A] + p[P_B]
+    gam = p[P_GAMMA]
     # old stance foot: hip - L u(th1); its velocity v_h + L w1 (cos th1, sin th1)
     vx = qdp[0] + L * qdp[2] * math.cos(y[0])
     vy = qdp[1] + L * qdp[2] * math.sin(y[0])
@@ -105,38 +159,53 @@ def heel_strike(y, p):
     return out, vn
 
 
-@_jit
-def stride(y0, p, rtol, atol, t_max, rec_t, rec_y):
-    L = p[4] + p[5]
-    gam = p[1]
+@nb.njit(stride_signature(2), cache=True)
+def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
+    L = p[P_A] + p[P_B]
+    gam = p[P_GAMMA]
     y = y0.copy()
     t = 0.0
     rec_n = 0
     scuffs = 0
+    used = 0
     dirs = np.array([0, -1])
     while True:
-        st, t, y, which, rec_n, _ = integrate(
-            COMPASS, 2, dirs, y, t, t_max, p, rtol, atol, -1.0, rec_t, rec_y, rec_n
+        st, t, y, which, rec_n, n = integrate(
+            rhs,
+            guard,
+            N_GUARDS,
+            dirs,
+            y,
+            t,
+            t_max,
+            p,
+            rtol,
+            atol,
+            -1.0,
+            rec_t,
+            rec_y,
+            rec_n,
+            max_steps - used,
+            deadline,
         )
-        if st == FAILED:
-            return S.INTEGRATION_FAILED, y, t, 0.0, scuffs, rec_n, -1.0
+        used += n
         if st != EVENT:
-            return S.TIMEOUT, y, t, 0.0, scuffs, rec_n, -1.0
-        if which == 1:
+            return end_status(st, S.TIMEOUT), y, t, 0.0, scuffs, rec_n, -1.0, used, st
+        if which == GUARD_HIP:
             code = S.FELL_FORWARD if y[0] + gam < 0.0 else S.FELL_BACKWARD
-            return code, y, t, 0.0, scuffs, rec_n, -1.0
+            return code, y, t, 0.0, scuffs, rec_n, -1.0, used, st
         s = L * (math.sin(y[1] + gam) - math.sin(y[0] + gam))
         hdot = L * (-math.sin(y[0] + gam) * y[2] + math.sin(y[1] + gam) * y[3])
         c = classify_foot_crossing(hdot, s, L, y[2])
         if c == CROSS_HEEL_STRIKE:
             break
         if c == CROSS_FELL_BACKWARD:
-            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, -1.0
+            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, -1.0, used, st
         scuffs += c == CROSS_SCUFF
     ynew, vn = heel_strike(y, p)
     if vn < 0.0:
-        return S.TRAILING_LEG_STUCK, y, t, s, scuffs, rec_n, -1.0
-    return S.WALKING, ynew, t, s, scuffs, rec_n, -1.0
+        return S.TRAILING_LEG_STUCK, y, t, s, scuffs, rec_n, -1.0, used, EVENT
+    return S.WALKING, ynew, t, s, scuffs, rec_n, -1.0, used, EVENT
 
 
 class CompassGait(PassiveModel):
@@ -152,6 +221,10 @@ class CompassGait(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
+    _system = system(rhs, guard)
+
+    def rate_scale(self) -> float:
+        return math.sqrt(self.params.g / self.params.leg_length)
 
     def to_state(self, section):
         th1, w1, w2 = np.asarray(section, dtype=float)

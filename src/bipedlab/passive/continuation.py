@@ -10,7 +10,7 @@ import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int
-from bipedlab.passive._model import JAC_ATOL, JAC_RTOL, Gait, GaitNotFound, PassiveModel
+from bipedlab.passive._model import JAC_ATOL, JAC_RTOL, Gait, GaitSearchFailure, PassiveModel
 
 
 @dataclass(frozen=True)
@@ -117,9 +117,9 @@ def continue_gait(
         else:
             pred = z
         g = m.find_gait(pred)
-        if isinstance(g, GaitNotFound) and history:
+        if isinstance(g, GaitSearchFailure) and history:
             g = m.find_gait(history[-1][1])
-        if isinstance(g, GaitNotFound):
+        if isinstance(g, GaitSearchFailure):
             pts.append(ContinuationPoint(float(v), None, g.reason))
         else:
             pts.append(ContinuationPoint(float(v), g))

@@ -22,20 +22,41 @@ import numpy as np
 
 from bipedlab._params import check_range
 from bipedlab.passive import _status as S
-from bipedlab.passive._generated import kneed as gen
-from bipedlab.passive._integrate import EVENT, FAILED, impact_kkt, integrate
-from bipedlab.passive._model import PassiveModel, slope_field
-from bipedlab.passive._systems import (
+from bipedlab.passive._events import (
     CROSS_FELL_BACKWARD,
     CROSS_HEEL_STRIKE,
     CROSS_SCUFF,
-    KNEED_LOCKED,
-    KNEED_UNLOCKED,
     classify_foot_crossing,
-    kneed_hip,
-    kneed_leg,
-    kneed_swing_foot,
-    rhs,
+)
+from bipedlab.passive._generated import kneed as gen
+from bipedlab.passive._generated.kneed import (
+    P_A1,
+    P_A2,
+    P_B1,
+    P_B2,
+    P_COS_GAMMA,
+    P_GAMMA,
+    P_R,
+    P_SIN_GAMMA,
+)
+from bipedlab.passive._integrate import (
+    EVENT,
+    end_status,
+    impact_kkt,
+    integrate,
+    solve2,
+    solve3,
+    stride_signature,
+    system,
+    system_fn,
+)
+from bipedlab.passive._model import (
+    MAX_GRAVITY,
+    MAX_LENGTH,
+    MAX_MASS,
+    PassiveModel,
+    mass_ratio_field,
+    slope_field,
 )
 
 _jit = nb.njit(cache=True)
@@ -46,19 +67,22 @@ class KneedParams:
     """Kneed-walker parameters (notation of Hsu Chen 2007 and seed 002).
 
     Attributes:
-        m_h: Hip mass [kg], > 0.
-        m_t: Thigh mass [kg], >= 0.
-        m_s: Shank mass [kg], >= 0.
-        a1: Foot (leg end) to shank CoM [m], >= 0.
-        b1: Shank CoM to knee [m], >= 0; shank length ``a1 + b1`` > 0.
-        a2: Knee to thigh CoM [m], >= 0.
-        b2: Thigh CoM to hip [m], >= 0; thigh length ``a2 + b2`` > 0.
+        m_h: Hip mass [kg], in (0, 1e6].
+        m_t: Thigh mass [kg], in (0, 1e6].
+        m_s: Shank mass [kg], in (0, 1e6]; the three masses within a factor 1e6 of each other
+            (a larger spread makes the mass matrix singular in double precision).
+        a1: Foot (leg end) to shank CoM [m], in [0, 1e3].
+        b1: Shank CoM to knee [m], in [0, 1e3]; shank length ``a1 + b1`` > 0.
+        a2: Knee to thigh CoM [m], in [0, 1e3].
+        b2: Thigh CoM to hip [m], in [0, 1e3]; thigh length ``a2 + b2`` > 0.
         I_t: Thigh inertia about its CoM [kg m^2], >= 0 (0: point mass).
-        I_s: Shank inertia about its CoM [kg m^2], >= 0 (0: point mass).
-        R: Foot arc radius [m], >= 0 (0: point feet); the arc's centre lies on the leg axis at
-            distance ``R`` above the leg's end.
+        I_s: Shank inertia about its CoM [kg m^2], >= 0 (0: point mass); the shank's inertia
+            about the knee ``m_s b1^2 + I_s`` must be > 0 (a free knee with a massless shank has
+            no dynamics).
+        R: Foot arc radius [m], in [0, 1e3] (0: point feet); the arc's centre lies on the leg
+            axis at distance ``R`` above the leg's end.
         slope: Slope angle [rad], in [0, pi/2).
-        g: Gravity [m/s^2], > 0.
+        g: Gravity [m/s^2], in (0, 1e3].
     """
 
     m_h: float = 0.5
@@ -75,17 +99,26 @@ class KneedParams:
     g: float = 9.81
 
     def __post_init__(self) -> None:
-        check_range("m_h", self.m_h, 0.0, lo_open=True, unit="kg")
-        for name in ("m_t", "m_s"):
-            check_range(name, getattr(self, name), 0.0, unit="kg")
+        for name in ("m_h", "m_t", "m_s"):
+            check_range(name, getattr(self, name), 0.0, MAX_MASS, lo_open=True, unit="kg")
+        mass_ratio_field("m_h / m_t (mass ratio)", self.m_h, self.m_t)
+        mass_ratio_field("m_h / m_s (mass ratio)", self.m_h, self.m_s)
+        mass_ratio_field("m_t / m_s (mass ratio)", self.m_t, self.m_s)
         for name in ("a1", "b1", "a2", "b2", "R"):
-            check_range(name, getattr(self, name), 0.0, unit="m")
+            check_range(name, getattr(self, name), 0.0, MAX_LENGTH, unit="m")
         check_range("a1 + b1 (shank length)", self.a1 + self.b1, 0.0, lo_open=True, unit="m")
         check_range("a2 + b2 (thigh length)", self.a2 + self.b2, 0.0, lo_open=True, unit="m")
         check_range("I_t", self.I_t, 0.0, unit="kg m^2")
         check_range("I_s", self.I_s, 0.0, unit="kg m^2")
+        check_range(
+            "m_s b1^2 + I_s (shank inertia about the knee)",
+            self.m_s * self.b1**2 + self.I_s,
+            0.0,
+            lo_open=True,
+            unit="kg m^2",
+        )
         slope_field(self.slope)
-        check_range("g", self.g, 0.0, lo_open=True, unit="m/s^2")
+        check_range("g", self.g, 0.0, MAX_GRAVITY, lo_open=True, unit="m/s^2")
 
     @property
     def shank(self) -> float:
@@ -100,24 +133,15 @@ class KneedParams:
         return self.shank + self.thigh
 
     def vector(self) -> np.ndarray:
-        return np.array(
-            [
-                self.g,
-                self.slope,
-                self.m_h,
-                self.m_t,
-                self.m_s,
-                self.a1,
-                self.b1,
-                self.a2,
-                self.b2,
-                self.I_t,
-                self.I_s,
-                self.R,
-                math.cos(self.slope),
-                math.sin(self.slope),
-            ]
+        """The parameter vector ``p`` of the compiled code, in ``gen.PARAM_NAMES`` order."""
+        v = {n: getattr(self, n) for n in gen.PARAM_NAMES[2:12]}
+        v.update(
+            g=self.g,
+            gamma=self.slope,
+            cos_gamma=math.cos(self.slope),
+            sin_gamma=math.sin(self.slope),
         )
+        return np.array([v[n] for n in gen.PARAM_NAMES])
 
     @classmethod
     def chen2007(cls) -> KneedParams:
@@ -177,17 +201,120 @@ class KneedParams:
         )
 
 
+# --- geometry -------------------------------------------------------------------------------
+
+
 @_jit
-def _hdot(sys, y, p):
+def kneed_leg(p):
+    """(shank, thigh, leg) lengths."""
+    ls = p[P_A1] + p[P_B1]
+    lt = p[P_A2] + p[P_B2]
+    return ls, lt, ls + lt
+
+
+@_jit
+def kneed_hip(th1, p):
+    """Hip position (x, y) with the stance arc rolling; contact point at -R th1 along the slope."""
+    R, cg, sg = p[P_R], p[P_COS_GAMMA], p[P_SIN_GAMMA]
+    ls, lt, L = kneed_leg(p)
+    cx = -R * th1 * cg + R * sg
+    cy = R * th1 * sg + R * cg
+    return cx - (L - R) * math.sin(th1), cy + (L - R) * math.cos(th1)
+
+
+@_jit
+def kneed_swing_foot(th1, th2, th3, p):
+    """(along-slope distance from the stance contact, height above the slope) of the lowest point
+    of the swing foot's arc."""
+    R, cg, sg = p[P_R], p[P_COS_GAMMA], p[P_SIN_GAMMA]
+    ls, lt, L = kneed_leg(p)
+    hx, hy = kneed_hip(th1, p)
+    kx = hx + lt * math.sin(th2)
+    ky = hy - lt * math.cos(th2)
+    cx = kx + (ls - R) * math.sin(th3)
+    cy = ky - (ls - R) * math.cos(th3)
+    s = cx * cg - cy * sg + R * th1  # stance contact is at s = -R th1
+    h = cx * sg + cy * cg - R
+    return s, h
+
+
+@_jit
+def kneed_hip_height(th1, p):
+    hx, hy = kneed_hip(th1, p)
+    return hx * p[P_SIN_GAMMA] + hy * p[P_COS_GAMMA]
+
+
+# --- the model's hybrid system: two phases, their guards, two resets ---------------------------
+
+#: unlocked-phase guards: 0 knee angle (upwards: knee strike), 1 swing-foot height, 2 hip height
+U_KNEE, U_FOOT, U_HIP = 0, 1, 2
+N_GUARDS_UNLOCKED = 3
+#: locked-phase guards: 0 swing-foot height, 1 hip height above 0.2 leg lengths
+L_FOOT, L_HIP = 0, 1
+N_GUARDS_LOCKED = 2
+
+
+@system_fn
+def rhs_unlocked(y, p, out):
+    """Swing knee free: ``M(q) qdd = -h`` in (th1, th2, th3)."""
+    if p[P_R] == 0.0:
+        M00, M01, M02, M11, M12, M22, h0, h1, h2 = gen.unlocked_mh_point(y[:3], y[3:], p)
+    else:
+        M00, M01, M02, M11, M12, M22, h0, h1, h2 = gen.unlocked_mh(y[:3], y[3:], p)
+    a0, a1, a2 = solve3(M00, M01, M02, M11, M12, M22, -h0, -h1, -h2)
+    out[0] = y[3]
+    out[1] = y[4]
+    out[2] = y[5]
+    out[3] = a0
+    out[4] = a1
+    out[5] = a2
+
+
+@system_fn
+def rhs_locked(y, p, out):
+    """Swing knee locked: ``M(q) qdd = -h`` in (th1, th2); th3 follows th2."""
+    if p[P_R] == 0.0:
+        M00, M01, M11, h0, h1 = gen.locked_mh_point(y[:2], y[3:5], p)
+    else:
+        M00, M01, M11, h0, h1 = gen.locked_mh(y[:2], y[3:5], p)
+    a0, a1 = solve2(M00, M01, M11, -h0, -h1)
+    out[0] = y[3]
+    out[1] = y[4]
+    out[2] = y[4]
+    out[3] = a0
+    out[4] = a1
+    out[5] = a1
+
+
+@system_fn
+def guard_unlocked(y, p, out):
+    out[U_KNEE] = y[2] - y[1]  # knee angle: < 0 flexed, crossing 0 upwards = knee strike
+    s, h = kneed_swing_foot(y[0], y[1], y[2], p)
+    out[U_FOOT] = h
+    out[U_HIP] = kneed_hip_height(y[0], p) - 0.2 * kneed_leg(p)[2]
+
+
+@system_fn
+def guard_locked(y, p, out):
+    s, h = kneed_swing_foot(y[0], y[1], y[1], p)
+    out[L_FOOT] = h
+    out[L_HIP] = kneed_hip_height(y[0], p) - 0.2 * kneed_leg(p)[2]
+
+
+@_jit
+def _hdot(unlocked, y, p):
     """Rate of the swing foot height along the flow (central difference, step 1e-7 s)."""
     n = y.shape[0]
     f = np.empty(n)
-    rhs(sys, y, p, f)
+    if unlocked:
+        rhs_unlocked(y, p, f)
+    else:
+        rhs_locked(y, p, f)
     e = 1e-7
     yp = y + e * f
     ym = y - e * f
-    th3p = yp[2] if sys == KNEED_UNLOCKED else yp[1]
-    th3m = ym[2] if sys == KNEED_UNLOCKED else ym[1]
+    th3p = yp[2] if unlocked else yp[1]
+    th3m = ym[2] if unlocked else ym[1]
     _, hp = kneed_swing_foot(yp[0], yp[1], th3p, p)
     _, hm = kneed_swing_foot(ym[0], ym[1], th3m, p)
     return (hp - hm) / (2 * e)
@@ -225,7 +352,7 @@ def heel_strike(y, p):
     qdm[2] = y[3]
     qdm[3] = y[4]
     qdp, _ = impact_kkt(De, E, qdm)
-    R, cg, sg = p[11], p[12], p[13]
+    R, cg, sg = p[P_R], p[P_COS_GAMMA], p[P_SIN_GAMMA]
     ls, lt, L = kneed_leg(p)
     th1, w1 = y[0], qdp[2]
     vx = qdp[0] + (L - R) * w1 * math.cos(th1) + w1 * R * cg
@@ -243,39 +370,57 @@ def heel_strike(y, p):
 
 @_jit
 def _fell(y, p):
-    return S.FELL_FORWARD if y[0] + p[1] < 0.0 else S.FELL_BACKWARD
+    return S.FELL_FORWARD if y[0] + p[P_GAMMA] < 0.0 else S.FELL_BACKWARD
 
 
-@_jit
-def stride(y0, p, rtol, atol, t_max, rec_t, rec_y):
+@nb.njit(stride_signature(4), cache=True)
+def stride(
+    rhs_u, guard_u, rhs_l, guard_l, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y
+):
     y = y0.copy()
     t = 0.0
     rec_n = 0
     scuffs = 0
-    R = p[11]
+    used = 0
+    R = p[P_R]
+    L = kneed_leg(p)[2]
     th1_start = y0[0]
     dirs_u = np.array([1, 0, -1])
     dirs_l = np.array([0, -1])
     # unlocked knee
     while True:
-        st, t, y, which, rec_n, _ = integrate(
-            KNEED_UNLOCKED, 3, dirs_u, y, t, t_max, p, rtol, atol, -1.0, rec_t, rec_y, rec_n
+        st, t, y, which, rec_n, n = integrate(
+            rhs_u,
+            guard_u,
+            N_GUARDS_UNLOCKED,
+            dirs_u,
+            y,
+            t,
+            t_max,
+            p,
+            rtol,
+            atol,
+            -1.0,
+            rec_t,
+            rec_y,
+            rec_n,
+            max_steps - used,
+            deadline,
         )
-        if st == FAILED:
-            return S.INTEGRATION_FAILED, y, t, 0.0, scuffs, rec_n, -1.0
+        used += n
         if st != EVENT:
-            return S.KNEE_NEVER_LOCKED, y, t, 0.0, scuffs, rec_n, -1.0
-        if which == 2:
-            return _fell(y, p), y, t, 0.0, scuffs, rec_n, -1.0
-        if which == 0:
+            return end_status(st, S.KNEE_NEVER_LOCKED), y, t, 0.0, scuffs, rec_n, -1.0, used, st
+        if which == U_HIP:
+            return _fell(y, p), y, t, 0.0, scuffs, rec_n, -1.0, used, st
+        if which == U_KNEE:
             break
         s, _ = kneed_swing_foot(y[0], y[1], y[2], p)
-        hd = _hdot(KNEED_UNLOCKED, y, p)
-        c = classify_foot_crossing(hd, s, kneed_leg(p)[2], y[3])
+        hd = _hdot(True, y, p)
+        c = classify_foot_crossing(hd, s, L, y[3])
         if c == CROSS_HEEL_STRIKE:
-            return S.SWING_FOOT_HIT_EARLY, y, t, 0.0, scuffs, rec_n, -1.0
+            return S.SWING_FOOT_HIT_EARLY, y, t, 0.0, scuffs, rec_n, -1.0, used, st
         if c == CROSS_FELL_BACKWARD:
-            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, -1.0
+            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, -1.0, used, st
         scuffs += c == CROSS_SCUFF
     t_knee = t
     y = knee_strike(y, p)
@@ -285,28 +430,42 @@ def stride(y0, p, rtol, atol, t_max, rec_t, rec_y):
         rec_n += 1
     # locked knee
     while True:
-        st, t, y, which, rec_n, _ = integrate(
-            KNEED_LOCKED, 2, dirs_l, y, t, t_max, p, rtol, atol, -1.0, rec_t, rec_y, rec_n
+        st, t, y, which, rec_n, n = integrate(
+            rhs_l,
+            guard_l,
+            N_GUARDS_LOCKED,
+            dirs_l,
+            y,
+            t,
+            t_max,
+            p,
+            rtol,
+            atol,
+            -1.0,
+            rec_t,
+            rec_y,
+            rec_n,
+            max_steps - used,
+            deadline,
         )
-        if st == FAILED:
-            return S.INTEGRATION_FAILED, y, t, 0.0, scuffs, rec_n, t_knee
+        used += n
         if st != EVENT:
-            return S.TIMEOUT, y, t, 0.0, scuffs, rec_n, t_knee
-        if which == 1:
-            return _fell(y, p), y, t, 0.0, scuffs, rec_n, t_knee
+            return end_status(st, S.TIMEOUT), y, t, 0.0, scuffs, rec_n, t_knee, used, st
+        if which == L_HIP:
+            return _fell(y, p), y, t, 0.0, scuffs, rec_n, t_knee, used, st
         s, _ = kneed_swing_foot(y[0], y[1], y[1], p)
-        hd = _hdot(KNEED_LOCKED, y, p)
-        c = classify_foot_crossing(hd, s, kneed_leg(p)[2], y[3])
+        hd = _hdot(False, y, p)
+        c = classify_foot_crossing(hd, s, L, y[3])
         if c == CROSS_HEEL_STRIKE:
             break
         if c == CROSS_FELL_BACKWARD:
-            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, t_knee
+            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, t_knee, used, st
         scuffs += c == CROSS_SCUFF
     step = s - R * (y[0] - th1_start)
     ynew, vn = heel_strike(y, p)
     if vn < -1e-9:
-        return S.TRAILING_LEG_STUCK, y, t, step, scuffs, rec_n, t_knee
-    return S.WALKING, ynew, t, step, scuffs, rec_n, t_knee
+        return S.TRAILING_LEG_STUCK, y, t, step, scuffs, rec_n, t_knee, used, EVENT
+    return S.WALKING, ynew, t, step, scuffs, rec_n, t_knee, used, EVENT
 
 
 class KneedWalker(PassiveModel):
@@ -322,6 +481,10 @@ class KneedWalker(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
+    _system = system(rhs_unlocked, guard_unlocked, rhs_locked, guard_locked)
+
+    def rate_scale(self) -> float:
+        return math.sqrt(self.params.g / self.params.leg_length)
 
     def to_state(self, section):
         th1, w1, w2 = np.asarray(section, dtype=float)

@@ -20,11 +20,21 @@ import numpy as np
 
 from bipedlab._params import check_int, check_range
 from bipedlab.passive import _status as S
-from bipedlab.passive._integrate import EVENT, FAILED, integrate
-from bipedlab.passive._model import PassiveModel, slope_field
-from bipedlab.passive._systems import RIMLESS
+from bipedlab.passive._integrate import (
+    EVENT,
+    end_status,
+    integrate,
+    stride_signature,
+    system,
+    system_fn,
+)
+from bipedlab.passive._model import MAX_GRAVITY, MAX_LENGTH, MAX_MASS, PassiveModel, slope_field
 
 _jit = nb.njit(cache=True)
+
+#: index of each parameter in the parameter vector ``p`` (:meth:`RimlessParams.vector`)
+P_G, P_GAMMA, P_L, P_ALPHA, P_M = 0, 1, 2, 3, 4
+PARAM_NAMES = ("g", "gamma", "l", "alpha", "m")
 
 
 @dataclass(frozen=True)
@@ -32,11 +42,11 @@ class RimlessParams:
     """Rimless-wheel parameters.
 
     Attributes:
-        l: Spoke length [m], > 0.
-        n_spokes: Number of spokes, >= 3.
+        l: Spoke length [m], in (0, 1e3].
+        n_spokes: Number of spokes, in [3, 1000].
         slope: Slope angle [rad], in [0, pi/2).
-        g: Gravity [m/s^2], > 0.
-        m: Hub mass [kg], > 0 (scales the energy only).
+        g: Gravity [m/s^2], in (0, 1e3].
+        m: Hub mass [kg], in (0, 1e6] (scales the energy only).
     """
 
     l: float = 1.0
@@ -46,11 +56,11 @@ class RimlessParams:
     m: float = 1.0
 
     def __post_init__(self) -> None:
-        check_range("l", self.l, 0.0, lo_open=True, unit="m")
+        check_range("l", self.l, 0.0, MAX_LENGTH, lo_open=True, unit="m")
         check_int("n_spokes", self.n_spokes, 3, 1000)
         slope_field(self.slope)
-        check_range("g", self.g, 0.0, lo_open=True, unit="m/s^2")
-        check_range("m", self.m, 0.0, lo_open=True, unit="kg")
+        check_range("g", self.g, 0.0, MAX_GRAVITY, lo_open=True, unit="m/s^2")
+        check_range("m", self.m, 0.0, MAX_MASS, lo_open=True, unit="kg")
 
     @property
     def alpha(self) -> float:
@@ -63,25 +73,67 @@ class RimlessParams:
         return cls(l=1.0, n_spokes=8, slope=0.1, g=9.81, m=1.0)
 
     def vector(self) -> np.ndarray:
-        return np.array([self.g, self.slope, self.l, self.alpha, self.m])
+        """The parameter vector ``p`` of the compiled code, in :data:`PARAM_NAMES` order."""
+        v = {"g": self.g, "gamma": self.slope, "l": self.l, "alpha": self.alpha, "m": self.m}
+        return np.array([v[n] for n in PARAM_NAMES])
+
+
+# --- the model's hybrid system: vector field, guards, reset -----------------------------------
+
+#: guards: 0 the next spoke reaches the ground, 1 rolled back past the landing angle
+GUARD_NEXT_SPOKE, GUARD_ROLLED_BACK = 0, 1
+N_GUARDS = 2
+
+
+@system_fn
+def rhs(y, p, out):
+    """Inverted pendulum on the stance spoke."""
+    out[0] = y[1]
+    out[1] = p[P_G] / p[P_L] * math.sin(y[0])
+
+
+@system_fn
+def guard(y, p, out):
+    out[GUARD_NEXT_SPOKE] = y[0] + p[P_GAMMA] + p[P_ALPHA]  # next spoke lands at -gamma - alpha
+    out[GUARD_ROLLED_BACK] = y[0] - (p[P_ALPHA] - p[P_GAMMA])
 
 
 @_jit
-def stride(y0, p, rtol, atol, t_max, rec_t, rec_y):
-    dirs = np.array([-1, 1])
-    st, t, y, which, rec_n, _ = integrate(
-        RIMLESS, 2, dirs, y0.copy(), 0.0, t_max, p, rtol, atol, -1.0, rec_t, rec_y, 0
-    )
-    if st == FAILED:
-        return S.INTEGRATION_FAILED, y, t, 0.0, 0, rec_n, -1.0
-    if st != EVENT:
-        return S.TIMEOUT, y, t, 0.0, 0, rec_n, -1.0
-    if which == 1:
-        return S.FELL_BACKWARD, y, t, 0.0, 0, rec_n, -1.0
+def spoke_impact(y, p):
+    """Plastic impact of the next spoke (angular momentum about it conserved), relabelled."""
     out = np.empty(2)
-    out[0] = y[0] + 2.0 * p[3]
-    out[1] = math.cos(2.0 * p[3]) * y[1]
-    return S.WALKING, out, t, 2.0 * p[2] * math.sin(p[3]), 0, rec_n, -1.0
+    out[0] = y[0] + 2.0 * p[P_ALPHA]
+    out[1] = math.cos(2.0 * p[P_ALPHA]) * y[1]
+    return out
+
+
+@nb.njit(stride_signature(2), cache=True)
+def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
+    dirs = np.array([-1, 1])
+    st, t, y, which, rec_n, n = integrate(
+        rhs,
+        guard,
+        N_GUARDS,
+        dirs,
+        y0.copy(),
+        0.0,
+        t_max,
+        p,
+        rtol,
+        atol,
+        -1.0,
+        rec_t,
+        rec_y,
+        0,
+        max_steps,
+        deadline,
+    )
+    if st != EVENT:
+        return end_status(st, S.TIMEOUT), y, t, 0.0, 0, rec_n, -1.0, n, st
+    if which == GUARD_ROLLED_BACK:
+        return S.FELL_BACKWARD, y, t, 0.0, 0, rec_n, -1.0, n, st
+    step = 2.0 * p[P_L] * math.sin(p[P_ALPHA])
+    return S.WALKING, spoke_impact(y, p), t, step, 0, rec_n, -1.0, n, st
 
 
 class RimlessWheel(PassiveModel):
@@ -96,6 +148,10 @@ class RimlessWheel(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
+    _system = system(rhs, guard)
+
+    def rate_scale(self) -> float:
+        return math.sqrt(self.params.g / self.params.l)
 
     def to_state(self, section):
         (w,) = np.asarray(section, dtype=float).reshape(1)

@@ -23,17 +23,27 @@ import numba as nb
 import numpy as np
 
 from bipedlab.passive import _status as S
-from bipedlab.passive._integrate import EVENT, FAILED, integrate
-from bipedlab.passive._model import PassiveModel, slope_field
-from bipedlab.passive._systems import (
+from bipedlab.passive._events import (
     CROSS_FELL_BACKWARD,
     CROSS_HEEL_STRIKE,
     CROSS_SCUFF,
-    SIMPLEST,
     classify_foot_crossing,
 )
+from bipedlab.passive._integrate import (
+    EVENT,
+    end_status,
+    integrate,
+    stride_signature,
+    system,
+    system_fn,
+)
+from bipedlab.passive._model import PassiveModel, slope_field
 
 _jit = nb.njit(cache=True)
+
+#: index of each parameter in the parameter vector ``p`` (:meth:`SimplestParams.vector`)
+P_GAMMA = 0
+PARAM_NAMES = ("gamma",)
 
 
 @dataclass(frozen=True)
@@ -60,33 +70,34 @@ class SimplestParams:
         return np.array([self.slope])
 
 
+# --- the model's hybrid system: vector field, guards, reset -----------------------------------
+
+#: guards: 0 swing-foot height (either direction), 1 hip height above 0.2 l (downwards)
+GUARD_FOOT, GUARD_HIP = 0, 1
+N_GUARDS = 2
+
+
+@system_fn
+def rhs(y, p, out):
+    """Garcia et al. 1998, eqs. (3)-(4); time unit sqrt(l/g)."""
+    th, ph, thd = y[0], y[1], y[2]
+    gam = p[P_GAMMA]
+    thdd = math.sin(th - gam)
+    out[0] = y[2]
+    out[1] = y[3]
+    out[2] = thdd
+    out[3] = thdd + thd * thd * math.sin(ph) - math.cos(th - gam) * math.sin(ph)
+
+
+@system_fn
+def guard(y, p, out):
+    out[GUARD_FOOT] = math.cos(y[0]) - math.cos(y[0] - y[1])  # swing foot height (units of l)
+    out[GUARD_HIP] = math.cos(y[0]) - 0.2
+
+
 @_jit
-def stride(y0, p, rtol, atol, t_max, rec_t, rec_y):
-    y = y0.copy()
-    t = 0.0
-    rec_n = 0
-    scuffs = 0
-    dirs = np.array([0, -1])
-    while True:
-        st, t, y, which, rec_n, _ = integrate(
-            SIMPLEST, 2, dirs, y, t, t_max, p, rtol, atol, -1.0, rec_t, rec_y, rec_n
-        )
-        if st == FAILED:
-            return S.INTEGRATION_FAILED, y, t, 0.0, scuffs, rec_n, -1.0
-        if st != EVENT:
-            return S.TIMEOUT, y, t, 0.0, scuffs, rec_n, -1.0
-        th, ph, thd, phd = y[0], y[1], y[2], y[3]
-        if which == 1:
-            code = S.FELL_FORWARD if th < 0.0 else S.FELL_BACKWARD
-            return code, y, t, 0.0, scuffs, rec_n, -1.0
-        s = -math.sin(th) + math.sin(th - ph)
-        hd = -math.sin(th) * thd + math.sin(th - ph) * (thd - phd)
-        c = classify_foot_crossing(hd, s, 1.0, thd)
-        if c == CROSS_HEEL_STRIKE:
-            break
-        if c == CROSS_FELL_BACKWARD:
-            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, -1.0
-        scuffs += c == CROSS_SCUFF
+def heel_strike(y):
+    """Garcia's heel-strike map (eq. (5)) with the legs relabelled."""
     th, thd = y[0], y[2]
     c = math.cos(2.0 * th)
     out = np.empty(4)
@@ -94,7 +105,52 @@ def stride(y0, p, rtol, atol, t_max, rec_t, rec_y):
     out[1] = -2.0 * th
     out[2] = c * thd
     out[3] = c * (1.0 - c) * thd
-    return S.WALKING, out, t, s, scuffs, rec_n, -1.0
+    return out
+
+
+@nb.njit(stride_signature(2), cache=True)
+def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
+    y = y0.copy()
+    t = 0.0
+    rec_n = 0
+    scuffs = 0
+    used = 0
+    dirs = np.array([0, -1])
+    while True:
+        st, t, y, which, rec_n, n = integrate(
+            rhs,
+            guard,
+            N_GUARDS,
+            dirs,
+            y,
+            t,
+            t_max,
+            p,
+            rtol,
+            atol,
+            -1.0,
+            rec_t,
+            rec_y,
+            rec_n,
+            max_steps - used,
+            deadline,
+        )
+        used += n
+        if st != EVENT:
+            return end_status(st, S.TIMEOUT), y, t, 0.0, scuffs, rec_n, -1.0, used, st
+        th, ph, thd, phd = y[0], y[1], y[2], y[3]
+        if which == GUARD_HIP:
+            code = S.FELL_FORWARD if th < 0.0 else S.FELL_BACKWARD
+            return code, y, t, 0.0, scuffs, rec_n, -1.0, used, st
+        s = -math.sin(th) + math.sin(th - ph)
+        hd = -math.sin(th) * thd + math.sin(th - ph) * (thd - phd)
+        c = classify_foot_crossing(hd, s, 1.0, thd)
+        if c == CROSS_HEEL_STRIKE:
+            break
+        if c == CROSS_FELL_BACKWARD:
+            return S.FELL_BACKWARD, y, t, 0.0, scuffs, rec_n, -1.0, used, st
+        scuffs += c == CROSS_SCUFF
+    return S.WALKING, heel_strike(y), t, s, scuffs, rec_n, -1.0, used, EVENT
 
 
 class SimplestWalker(PassiveModel):
@@ -112,6 +168,10 @@ class SimplestWalker(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
+    _system = system(rhs, guard)
+
+    def rate_scale(self) -> float:
+        return 1.0  # rates in units of sqrt(g/l)
 
     def to_state(self, section):
         th, thd = np.asarray(section, dtype=float)

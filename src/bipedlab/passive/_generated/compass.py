@@ -10,16 +10,28 @@ import numba as nb
 
 _jit = nb.njit(cache=True, fastmath=False)
 
+#: names of the parameter vector's entries, in order
+PARAM_NAMES = ('g', 'gamma', 'm_h', 'm', 'a', 'b', 'I')
+#: index of each parameter in the parameter vector ``p``
+P_G = 0
+P_GAMMA = 1
+P_M_H = 2
+P_M = 3
+P_A = 4
+P_B = 5
+P_I = 6
+N_PARAMS = 7
+
 
 @_jit
 def swing_mass(q, p, M):
-    x0 = (p[4])*(p[4])
-    x1 = (p[5])*(p[5])
-    x2 = 2*p[3]
-    x3 = p[4]*p[5]
-    x4 = p[3]*x1 + p[6]
-    x5 = -p[3]*p[5]*(p[4] + p[5])*cos(q[0] - q[1])
-    M[0, 0] = p[2]*x0 + p[2]*x1 + 2*p[2]*x3 + x0*x2 + x2*x3 + x4
+    x0 = (p[P_A])*(p[P_A])
+    x1 = (p[P_B])*(p[P_B])
+    x2 = 2*p[P_M]
+    x3 = p[P_A]*p[P_B]
+    x4 = p[P_M]*x1 + p[P_I]
+    x5 = -p[P_M]*p[P_B]*(p[P_A] + p[P_B])*cos(q[0] - q[1])
+    M[0, 0] = p[P_M_H]*x0 + p[P_M_H]*x1 + 2*p[P_M_H]*x3 + x0*x2 + x2*x3 + x4
     M[0, 1] = x5
     M[1, 0] = x5
     M[1, 1] = x4
@@ -27,61 +39,61 @@ def swing_mass(q, p, M):
 
 @_jit
 def swing_bias(q, qd, p, h):
-    x0 = p[0]*sin(q[0])
-    x1 = p[4] + p[5]
+    x0 = p[P_G]*sin(q[0])
+    x1 = p[P_A] + p[P_B]
     x2 = x0*x1
     x3 = x1*sin(q[0] - q[1])
-    x4 = p[3]*p[5]
-    h[0] = -p[2]*x2 - p[3]*p[4]*x0 - p[3]*x2 - (qd[1])*(qd[1])*x3*x4
-    h[1] = x4*(p[0]*sin(q[1]) + (qd[0])*(qd[0])*x3)
+    x4 = p[P_M]*p[P_B]
+    h[0] = -p[P_M_H]*x2 - p[P_M]*p[P_A]*x0 - p[P_M]*x2 - (qd[1])*(qd[1])*x3*x4
+    h[1] = x4*(p[P_G]*sin(q[1]) + (qd[0])*(qd[0])*x3)
 
 
 @_jit
 def swing_mh(q, qd, p):
-    x0 = (p[4])*(p[4])
-    x1 = (p[5])*(p[5])
-    x2 = 2*p[3]
-    x3 = p[4]*p[5]
-    x4 = p[3]*x1 + p[6]
-    x5 = p[4] + p[5]
+    x0 = (p[P_A])*(p[P_A])
+    x1 = (p[P_B])*(p[P_B])
+    x2 = 2*p[P_M]
+    x3 = p[P_A]*p[P_B]
+    x4 = p[P_M]*x1 + p[P_I]
+    x5 = p[P_A] + p[P_B]
     x6 = q[0] - q[1]
-    x7 = p[3]*p[5]
-    x8 = p[0]*sin(q[0])
+    x7 = p[P_M]*p[P_B]
+    x8 = p[P_G]*sin(q[0])
     x9 = x5*x8
     x10 = x5*sin(x6)
-    _M00 = p[2]*x0 + p[2]*x1 + 2*p[2]*x3 + x0*x2 + x2*x3 + x4
+    _M00 = p[P_M_H]*x0 + p[P_M_H]*x1 + 2*p[P_M_H]*x3 + x0*x2 + x2*x3 + x4
     _M01 = -x5*x7*cos(x6)
     _M11 = x4
-    _h0 = -p[2]*x9 - p[3]*p[4]*x8 - p[3]*x9 - (qd[1])*(qd[1])*x10*x7
-    _h1 = x7*(p[0]*sin(q[1]) + (qd[0])*(qd[0])*x10)
+    _h0 = -p[P_M_H]*x9 - p[P_M]*p[P_A]*x8 - p[P_M]*x9 - (qd[1])*(qd[1])*x10*x7
+    _h1 = x7*(p[P_G]*sin(q[1]) + (qd[0])*(qd[0])*x10)
     return _M00, _M01, _M11, _h0, _h1
 
 
 @_jit
 def swing_kinetic(q, qd, p):
-    x0 = (p[5])*(p[5])
-    x1 = p[3]*x0 + p[6]
-    x2 = p[3]*p[5]*(p[4] + p[5])*cos(q[0] - q[1])
-    x3 = (p[4])*(p[4])
-    x4 = 2*p[3]
-    x5 = p[4]*p[5]
-    _r = -1/2*qd[0]*(-qd[0]*(p[2]*x0 + p[2]*x3 + 2*p[2]*x5 + x1 + x3*x4 + x4*x5) + qd[1]*x2) - 1/2*qd[1]*(qd[0]*x2 - qd[1]*x1)
+    x0 = (p[P_B])*(p[P_B])
+    x1 = p[P_M]*x0 + p[P_I]
+    x2 = p[P_M]*p[P_B]*(p[P_A] + p[P_B])*cos(q[0] - q[1])
+    x3 = (p[P_A])*(p[P_A])
+    x4 = 2*p[P_M]
+    x5 = p[P_A]*p[P_B]
+    _r = -1/2*qd[0]*(-qd[0]*(p[P_M_H]*x0 + p[P_M_H]*x3 + 2*p[P_M_H]*x5 + x1 + x3*x4 + x4*x5) + qd[1]*x2) - 1/2*qd[1]*(qd[0]*x2 - qd[1]*x1)
     return _r
 
 
 @_jit
 def swing_potential(q, p):
     x0 = cos(q[0])
-    x1 = x0*(p[4] + p[5])
-    _r = p[0]*(p[2]*x1 + p[3]*p[4]*x0 - p[3]*(p[5]*cos(q[1]) - x1))
+    x1 = x0*(p[P_A] + p[P_B])
+    _r = p[P_G]*(p[P_M_H]*x1 + p[P_M]*p[P_A]*x0 - p[P_M]*(p[P_B]*cos(q[1]) - x1))
     return _r
 
 
 @_jit
 def heel_matrices(q, p, De, E, Jh):
-    x0 = p[2] + 2*p[3]
+    x0 = p[P_M_H] + 2*p[P_M]
     x1 = cos(q[0])
-    x2 = p[3]*p[5]
+    x2 = p[P_M]*p[P_B]
     x3 = x1*x2
     x4 = cos(q[1])
     x5 = x2*x4
@@ -89,8 +101,8 @@ def heel_matrices(q, p, De, E, Jh):
     x7 = x2*x6
     x8 = sin(q[1])
     x9 = x2*x8
-    x10 = p[3]*(p[5])*(p[5]) + p[6]
-    x11 = p[4] + p[5]
+    x10 = p[P_M]*(p[P_B])*(p[P_B]) + p[P_I]
+    x11 = p[P_A] + p[P_B]
     De[0, 0] = x0
     De[0, 1] = 0
     De[0, 2] = x3
