@@ -688,6 +688,8 @@ class _Rows:
         return self._a[: self._n]
 
 
+#: standard gravity [m/s^2], the default ``g`` of every dimensional passive model (one definition)
+STANDARD_GRAVITY = 9.81
 #: physical parameter bounds shared by the models: masses [kg], lengths [m], gravity [m/s^2]
 MAX_MASS = 1e6
 MAX_LENGTH = 1e3

@@ -39,6 +39,7 @@ from bipedlab.passive._model import (
     MAX_GRAVITY,
     MAX_LENGTH,
     MAX_MASS,
+    STANDARD_GRAVITY,
     PassiveModel,
     mass_ratio_field,
     slope_field,
@@ -68,7 +69,7 @@ class CompassParams:
     a: float = 0.5
     b: float = 0.5
     slope: float = 0.0524
-    g: float = 9.81
+    g: float = STANDARD_GRAVITY
     I: float = 0.0
 
     def __post_init__(self) -> None:
@@ -97,7 +98,9 @@ class CompassParams:
         """Goswami, Thuilot & Espiau, "A study of the passive gait of a compass-like biped robot:
         symmetry and chaos", IJRR 17(12), 1998: m = 5 kg, m_h = 10 kg, a = b = 0.5 m, on a 3 deg
         slope (0.0524 rad), point-mass legs."""
-        return cls(m_h=10.0, m=5.0, a=0.5, b=0.5, slope=math.radians(3.0), g=9.81, I=0.0)
+        return cls(
+            m_h=10.0, m=5.0, a=0.5, b=0.5, slope=math.radians(3.0), g=STANDARD_GRAVITY, I=0.0
+        )
 
     def vector(self) -> np.ndarray:
         """The parameter vector ``p`` of the compiled code, in ``gen.PARAM_NAMES`` order."""

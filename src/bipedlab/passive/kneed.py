@@ -54,6 +54,7 @@ from bipedlab.passive._model import (
     MAX_GRAVITY,
     MAX_LENGTH,
     MAX_MASS,
+    STANDARD_GRAVITY,
     PassiveModel,
     mass_ratio_field,
     slope_field,
@@ -96,7 +97,7 @@ class KneedParams:
     I_s: float = 0.0
     R: float = 0.0
     slope: float = 0.0504
-    g: float = 9.81
+    g: float = STANDARD_GRAVITY
 
     def __post_init__(self) -> None:
         for name in ("m_h", "m_t", "m_s"):
@@ -161,7 +162,7 @@ class KneedParams:
             I_s=0.0,
             R=0.0,
             slope=0.0504,
-            g=9.81,
+            g=STANDARD_GRAVITY,
         )
 
     @classmethod
@@ -197,7 +198,7 @@ class KneedParams:
             I_s=m_s * l_s**2 / 12 if rigid_links else 0.0,
             R=foot_radius,
             slope=slope,
-            g=9.81,
+            g=STANDARD_GRAVITY,
         )
 
 

@@ -13,10 +13,6 @@ import numpy as np  # noqa: E402
 from bipedlab.passive.trajectory import Trajectory  # noqa: E402
 
 
-def _units(traj_model_time_unit: str) -> str:
-    return "s" if traj_model_time_unit == "s" else traj_model_time_unit
-
-
 def _events(ax, traj: Trajectory) -> None:
     for t, kind, _, _ in traj.events:
         ax.axvline(

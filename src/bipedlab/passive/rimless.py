@@ -28,7 +28,14 @@ from bipedlab.passive._integrate import (
     system,
     system_fn,
 )
-from bipedlab.passive._model import MAX_GRAVITY, MAX_LENGTH, MAX_MASS, PassiveModel, slope_field
+from bipedlab.passive._model import (
+    MAX_GRAVITY,
+    MAX_LENGTH,
+    MAX_MASS,
+    STANDARD_GRAVITY,
+    PassiveModel,
+    slope_field,
+)
 
 _jit = nb.njit(cache=True)
 
@@ -52,7 +59,7 @@ class RimlessParams:
     l: float = 1.0
     n_spokes: int = 8
     slope: float = 0.1
-    g: float = 9.81
+    g: float = STANDARD_GRAVITY
     m: float = 1.0
 
     def __post_init__(self) -> None:
@@ -70,7 +77,7 @@ class RimlessParams:
     def mcgeer1990(cls) -> RimlessParams:
         """An eight-spoke wheel of unit spoke length on a 0.1 rad slope (McGeer, "Passive dynamic
         walking", IJRR 9(2), 1990, section 2, analyses this model; the numbers are ours)."""
-        return cls(l=1.0, n_spokes=8, slope=0.1, g=9.81, m=1.0)
+        return cls(l=1.0, n_spokes=8, slope=0.1, g=STANDARD_GRAVITY, m=1.0)
 
     def vector(self) -> np.ndarray:
         """The parameter vector ``p`` of the compiled code, in :data:`PARAM_NAMES` order."""

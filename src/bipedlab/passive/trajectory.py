@@ -172,11 +172,6 @@ def _energy_world(model, X, along, gam, Mg):
     return T + V - Mg * along * math.sin(gam)
 
 
-def impact_losses(traj: Trajectory) -> list[dict]:
-    """Energy lost at each impact (positive = lost)."""
-    return [{"t": t, "kind": k, "loss": eb - ea} for t, k, eb, ea in traj.events]
-
-
 def stride_energy_balance(model: PassiveModel, traj: Trajectory) -> list[dict]:
     """Per completed stride: energy lost in impacts vs work done by gravity (M g L sin gamma)."""
     Mg = total_mass(model) * gravity(model)
