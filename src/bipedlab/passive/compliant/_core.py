@@ -17,12 +17,16 @@ Ground: the line through the origin of slope ``gamma`` falling in ``+x``: tangen
 ``t = (cos g, -sin g)``, normal ``n = (sin g, cos g)``. A foot is an arc of radius ``R`` whose
 centre lies on its shank's axis (``R = 0``: a point foot).
 
-Parameter vector ``prm`` (see :data:`PRM_NAMES`).
+Arguments travel in three records: the walker's :class:`Chain` (its bodies), the parameter vector
+``prm`` (see :data:`PRM_NAMES`) and, for :func:`run`, the :class:`RunSettings` and the
+:class:`Buffers` it fills. :func:`run` is the fixed-step loop; each step's bookkeeping (friction
+slip, statistics, touchdowns and lift-offs, knee latches, falls) is a function of its own.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -70,7 +74,7 @@ PRM_NAMES = (
     P_PHIARM,
 ) = range(len(PRM_NAMES))
 
-#: run() status codes (mapped to bipedlab.passive.Status in compliant.py)
+#: run() status codes (mapped to bipedlab.passive.Status in _simulate.py)
 RUN_DONE, RUN_FELL_FORWARD, RUN_FELL_BACKWARD, RUN_TIMEOUT, RUN_FAILED = 0, 1, 2, 3, 4
 
 #: columns of the per-stride statistics array
@@ -85,6 +89,51 @@ RUN_DONE, RUN_FELL_FORWARD, RUN_FELL_BACKWARD, RUN_TIMEOUT, RUN_FAILED = 0, 1, 2
     ST_LIFTOFF,
 ) = range(8)
 N_STATS = 8
+
+
+class Chain(NamedTuple):
+    """The floating-base chain as the compiled code sees it (see ``FloatingBase``).
+
+    Attributes:
+        nq: Number of coordinates (2 + angles).
+        mass, inertia: Body masses [kg] and centroidal inertias [kg m^2].
+        ang: Index of each body's angle (-1: a point mass without orientation).
+        C: CoM coefficients [m], shape (bodies, angles).
+        FC: Foot arc-centre coefficients [m], shape (2, angles).
+        fang: Index of each foot's shank angle.
+        knees: (thigh angle, shank angle) index pairs, shape (0 or 2, 2).
+    """
+
+    nq: int
+    mass: np.ndarray
+    inertia: np.ndarray
+    ang: np.ndarray
+    C: np.ndarray
+    FC: np.ndarray
+    fang: np.ndarray
+    knees: np.ndarray
+
+
+class RunSettings(NamedTuple):
+    """Settings of :func:`run`: step [s], end time [s], strides, longest stride [s], record
+    every ``rec_every`` steps."""
+
+    dt: float
+    t_end: float
+    n_strides: int
+    t_stride_max: float
+    rec_every: int
+
+
+class Buffers(NamedTuple):
+    """What :func:`run` fills: recorded samples (``rec_t``, ``rec_y``, ``rec_f``), touchdowns
+    ``td`` and per-stride ``stats`` (see :func:`run`)."""
+
+    rec_t: np.ndarray
+    rec_y: np.ndarray
+    rec_f: np.ndarray
+    td: np.ndarray
+    stats: np.ndarray
 
 
 @_jit
@@ -238,8 +287,9 @@ def knee_torque(phi, phid, latched, prm):
 
 
 @_jit
-def dynamics(y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched, dy, M, rhs):
+def dynamics(y, ch, prm, armed, latched, dy, M, rhs):
     """Time derivative ``dy`` of the state ``y``; ``M`` (nq x nq) and ``rhs`` (nq) are scratch."""
+    nq, mass, inertia, ang, C, FC, fang, knees = ch
     na = nq - 2
     g = prm[P_G]
     gam = prm[P_GAMMA]
@@ -307,8 +357,9 @@ def dynamics(y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched,
 
 
 @_jit
-def energies(y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched):
+def energies(y, ch, prm, armed, latched):
     """(kinetic, potential (gravity), elastic (ground, friction and knee springs)) [J]."""
+    nq, mass, inertia, ang, C, FC, fang, knees = ch
     M = np.empty((nq, nq))
     mass_matrix(y[:nq], mass, inertia, ang, C, M)
     T = 0.0
@@ -339,69 +390,120 @@ def energies(y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched)
 
 
 @_jit
-def rk4_step(
-    y,
-    dt,
-    nq,
-    mass,
-    inertia,
-    ang,
-    C,
-    FC,
-    fang,
-    knees,
-    prm,
-    armed,
-    latched,
-    k1,
-    k2,
-    k3,
-    k4,
-    tmp,
-    M,
-    rhs,
-    out,
-):
-    dynamics(y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched, k1, M, rhs)
+def rk4_step(y, dt, ch, prm, armed, latched, k1, k2, k3, k4, tmp, M, rhs, out):
+    """One classical RK4 step of size ``dt`` from ``y`` into ``out`` (the others are scratch)."""
+    dynamics(y, ch, prm, armed, latched, k1, M, rhs)
     n = y.shape[0]
     for i in range(n):
         tmp[i] = y[i] + 0.5 * dt * k1[i]
-    dynamics(tmp, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched, k2, M, rhs)
+    dynamics(tmp, ch, prm, armed, latched, k2, M, rhs)
     for i in range(n):
         tmp[i] = y[i] + 0.5 * dt * k2[i]
-    dynamics(tmp, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched, k3, M, rhs)
+    dynamics(tmp, ch, prm, armed, latched, k3, M, rhs)
     for i in range(n):
         tmp[i] = y[i] + dt * k3[i]
-    dynamics(tmp, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched, k4, M, rhs)
+    dynamics(tmp, ch, prm, armed, latched, k4, M, rhs)
     for i in range(n):
         out[i] = y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @_jit
-def run(
-    y0,
-    nq,
-    mass,
-    inertia,
-    ang,
-    C,
-    FC,
-    fang,
-    knees,
-    prm,
-    armed0,
-    latched0,
-    dt,
-    t_end,
-    n_strides,
-    t_stride_max,
-    rec_every,
-    rec_t,
-    rec_y,
-    rec_f,
-    td,
-    stats,
-):
+def _record(buf, n_rec, t, y, ch, prm, armed, latched):
+    """Store one sample: time, state, contact forces, knee torques and energies."""
+    nq, knees = ch.nq, ch.knees
+    F = contact_forces(y, nq, ch.FC, ch.fang, prm, armed)
+    buf.rec_t[n_rec] = t
+    buf.rec_y[n_rec, :] = y
+    rec_f = buf.rec_f
+    rec_f[n_rec, 0] = F[0, 0]
+    rec_f[n_rec, 1] = F[0, 1]
+    rec_f[n_rec, 2] = F[1, 0]
+    rec_f[n_rec, 3] = F[1, 1]
+    for j in range(knees.shape[0]):
+        phi = y[2 + knees[j, 1]] - y[2 + knees[j, 0]]
+        phid = y[nq + 2 + knees[j, 1]] - y[nq + 2 + knees[j, 0]]
+        rec_f[n_rec, 4 + j] = knee_torque(phi, phid, latched[j], prm)
+    Te, Ve, Ue = energies(y, ch, prm, armed, latched)
+    rec_f[n_rec, 6] = Te
+    rec_f[n_rec, 7] = Ve
+    rec_f[n_rec, 8] = Ue
+
+
+@_jit
+def _friction_slip(yn, nq, fk, F, prm, armed, stats_row):
+    """Limit each stick deflection to ``mu F_n / k_t`` (slip), reset it out of contact."""
+    for i in range(2):
+        iz = 2 * nq + i
+        if armed[i] and fk[i, 0] > 0.0:
+            zmax = prm[P_MU] * F[i, 0] / prm[P_KT]
+            if abs(yn[iz]) > zmax:
+                zc = zmax if yn[iz] > 0.0 else -zmax
+                stats_row[ST_SLIP] += abs(yn[iz] - zc)
+                yn[iz] = zc
+        else:
+            yn[iz] = 0.0
+
+
+@_jit
+def _peak_stats(yn, nq, knees, F, prm, latched, stats_row):
+    """Update the stride's peak normal force, friction ratio and knee torque."""
+    for i in range(2):
+        if F[i, 0] > stats_row[ST_PEAK_FN]:
+            stats_row[ST_PEAK_FN] = F[i, 0]
+        if F[i, 0] > 1e-3 * prm[P_G]:
+            r = abs(F[i, 1]) / F[i, 0]
+            if r > stats_row[ST_PEAK_FT_RATIO]:
+                stats_row[ST_PEAK_FT_RATIO] = r
+    for j in range(knees.shape[0]):
+        phi = yn[2 + knees[j, 1]] - yn[2 + knees[j, 0]]
+        phid = yn[nq + 2 + knees[j, 1]] - yn[nq + 2 + knees[j, 0]]
+        tq = abs(knee_torque(phi, phid, latched[j], prm))
+        if tq > stats_row[ST_PEAK_KNEE]:
+            stats_row[ST_PEAK_KNEE] = tq
+
+
+@_jit
+def _touchdown(y, yn, t, dt, i, fk_old, fk, ch, prm, armed, latched, td, n_td):
+    """Row ``n_td`` of ``td``: heel strike of foot ``i``, interpolated to ``delta = 0``."""
+    n = y.shape[0]
+    d0, d1 = fk_old[i, 0], fk[i, 0]
+    fr = -d0 / (d1 - d0) if d1 != d0 else 1.0
+    fr = min(max(fr, 0.0), 1.0)
+    Ta, Va, Ua = energies(y, ch, prm, armed, latched)
+    Tb, Vb, Ub = energies(yn, ch, prm, armed, latched)
+    td[n_td, 0] = t + fr * dt
+    td[n_td, 1] = i
+    td[n_td, 2] = fk_old[i, 1] + fr * (fk[i, 1] - fk_old[i, 1])
+    td[n_td, 3] = (Ta + Va + Ua) + fr * ((Tb + Vb + Ub) - (Ta + Va + Ua))
+    td[n_td, 4] = y[n - 1] + fr * (yn[n - 1] - y[n - 1])
+
+
+@_jit
+def _update_latches(yn, knees, prm, latched, latch_arm):
+    """A knee latches when it reaches the stop after having been flexed beyond ``phi_arm``."""
+    for j in range(knees.shape[0]):
+        phi = yn[2 + knees[j, 1]] - yn[2 + knees[j, 0]]
+        if not latched[j]:
+            if latch_arm[j] and phi >= 0.0:
+                latched[j] = True
+            elif phi < -prm[P_PHIARM]:
+                latch_arm[j] = True
+
+
+@_jit
+def _fall_status(y, fk, last_foot, prm):
+    """``RUN_FELL_*`` if the hip is below half a leg length above the slope, else -1."""
+    gam = prm[P_GAMMA]
+    hip_h = y[0] * math.sin(gam) + y[1] * math.cos(gam)
+    if hip_h < 0.5 * prm[P_L]:
+        # fell: forward if the hip is ahead of the stance contact
+        s_hip = y[0] * math.cos(gam) - y[1] * math.sin(gam)
+        return RUN_FELL_FORWARD if s_hip > fk[last_foot, 1] else RUN_FELL_BACKWARD
+    return -1
+
+
+@_jit
+def run(y0, ch, prm, armed0, latched0, settings, buf):
     """Fixed-step RK4 simulation with contact bookkeeping.
 
     Foot ``i`` is *armed* (its contact force acts) from when it is in front of the other foot and
@@ -411,9 +513,20 @@ def run(
     A knee latches (its stop acts in both directions) when it reaches the stop after having been
     flexed by more than ``phi_arm``; it unlatches when its foot lifts off.
 
+    Args:
+        y0: Initial state ``(q, qd, z0, z1, W)``.
+        ch: The walker (:class:`Chain`).
+        prm: Parameter vector (:data:`PRM_NAMES`).
+        armed0, latched0: Initial contact arming of each foot and latch of each knee.
+        settings: :class:`RunSettings`.
+        buf: :class:`Buffers` to fill.
+
     Returns ``(status, t, n_rec, n_td, y)``. ``td`` rows: (t, foot, s, T + V + U, W);
     ``rec_f`` rows: (F_n0, F_t0, F_n1, F_t1, tau_knee0, tau_knee1, T, V, U).
     """
+    nq, FC, fang, knees = ch.nq, ch.FC, ch.fang, ch.knees
+    dt, t_end, n_strides, t_stride_max, rec_every = settings
+    td, stats = buf.td, buf.stats
     n = y0.shape[0]
     y = y0.copy()
     yn = np.empty(n)
@@ -430,8 +543,6 @@ def run(
     latch_arm = np.zeros(max(nk, 1), dtype=np.bool_)
     gam = prm[P_GAMMA]
     R = prm[P_R]
-    L = prm[P_L]
-    nx, ny = math.sin(gam), math.cos(gam)
     fk = foot_kinematics(y, nq, FC, fang, R, gam)
     prev_contact = np.zeros(2, dtype=np.bool_)
     prev_pen = np.zeros(2, dtype=np.bool_)
@@ -440,7 +551,7 @@ def run(
         prev_pen[i] = fk[i, 0] > 0.0
     # the initial state is just after a heel strike of the armed foot
     last_foot = 0 if armed[0] else 1
-    T0, V0, U0 = energies(y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched)
+    T0, V0, U0 = energies(y, ch, prm, armed, latched)
     td[0, 0] = 0.0
     td[0, 1] = last_foot
     td[0, 2] = fk[last_foot, 1]
@@ -450,52 +561,13 @@ def run(
     t = 0.0
     t_last = 0.0
     n_rec = 0
-    step_i = 0
     status = RUN_TIMEOUT
     max_steps = int(t_end / dt) + 1
     for step_i in range(max_steps):
-        if step_i % rec_every == 0 and n_rec < rec_t.shape[0]:
-            F = contact_forces(y, nq, FC, fang, prm, armed)
-            rec_t[n_rec] = t
-            rec_y[n_rec, :] = y
-            rec_f[n_rec, 0] = F[0, 0]
-            rec_f[n_rec, 1] = F[0, 1]
-            rec_f[n_rec, 2] = F[1, 0]
-            rec_f[n_rec, 3] = F[1, 1]
-            for j in range(nk):
-                phi = y[2 + knees[j, 1]] - y[2 + knees[j, 0]]
-                phid = y[nq + 2 + knees[j, 1]] - y[nq + 2 + knees[j, 0]]
-                rec_f[n_rec, 4 + j] = knee_torque(phi, phid, latched[j], prm)
-            Te, Ve, Ue = energies(
-                y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched
-            )
-            rec_f[n_rec, 6] = Te
-            rec_f[n_rec, 7] = Ve
-            rec_f[n_rec, 8] = Ue
+        if step_i % rec_every == 0 and n_rec < buf.rec_t.shape[0]:
+            _record(buf, n_rec, t, y, ch, prm, armed, latched)
             n_rec += 1
-        rk4_step(
-            y,
-            dt,
-            nq,
-            mass,
-            inertia,
-            ang,
-            C,
-            FC,
-            fang,
-            knees,
-            prm,
-            armed,
-            latched,
-            k1,
-            k2,
-            k3,
-            k4,
-            tmp,
-            M,
-            rhs,
-            yn,
-        )
+        rk4_step(y, dt, ch, prm, armed, latched, k1, k2, k3, k4, tmp, M, rhs, yn)
         ok = True
         for i in range(n):
             if not math.isfinite(yn[i]):
@@ -508,31 +580,8 @@ def run(
         fk = foot_kinematics(yn, nq, FC, fang, R, gam)
         F = contact_forces(yn, nq, FC, fang, prm, armed)
         s_idx = n_td - 1  # statistics of the stride in progress
-        # friction: stick deflection limited to mu F_n / k_t (slip), reset out of contact
-        for i in range(2):
-            iz = 2 * nq + i
-            if armed[i] and fk[i, 0] > 0.0:
-                zmax = prm[P_MU] * F[i, 0] / prm[P_KT]
-                if abs(yn[iz]) > zmax:
-                    zc = zmax if yn[iz] > 0.0 else -zmax
-                    stats[s_idx, ST_SLIP] += abs(yn[iz] - zc)
-                    yn[iz] = zc
-            else:
-                yn[iz] = 0.0
-        # statistics
-        for i in range(2):
-            if F[i, 0] > stats[s_idx, ST_PEAK_FN]:
-                stats[s_idx, ST_PEAK_FN] = F[i, 0]
-            if F[i, 0] > 1e-3 * prm[P_G]:
-                r = abs(F[i, 1]) / F[i, 0]
-                if r > stats[s_idx, ST_PEAK_FT_RATIO]:
-                    stats[s_idx, ST_PEAK_FT_RATIO] = r
-        for j in range(nk):
-            phi = yn[2 + knees[j, 1]] - yn[2 + knees[j, 0]]
-            phid = yn[nq + 2 + knees[j, 1]] - yn[nq + 2 + knees[j, 0]]
-            tq = abs(knee_torque(phi, phid, latched[j], prm))
-            if tq > stats[s_idx, ST_PEAK_KNEE]:
-                stats[s_idx, ST_PEAK_KNEE] = tq
+        _friction_slip(yn, nq, fk, F, prm, armed, stats[s_idx])
+        _peak_stats(yn, nq, knees, F, prm, latched, stats[s_idx])
         # contact events
         new_td = False
         for i in range(2):
@@ -541,20 +590,7 @@ def run(
             contact = armed[i] and pen
             if armed[i] and contact and not prev_contact[i]:
                 if last_foot != i and fk[i, 1] > fk[o, 1] and n_td < td.shape[0]:
-                    d0, d1 = fk_old[i, 0], fk[i, 0]
-                    fr = -d0 / (d1 - d0) if d1 != d0 else 1.0
-                    fr = min(max(fr, 0.0), 1.0)
-                    Ta, Va, Ua = energies(
-                        y, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched
-                    )
-                    Tb, Vb, Ub = energies(
-                        yn, nq, mass, inertia, ang, C, FC, fang, knees, prm, armed, latched
-                    )
-                    td[n_td, 0] = t + fr * dt
-                    td[n_td, 1] = i
-                    td[n_td, 2] = fk_old[i, 1] + fr * (fk[i, 1] - fk_old[i, 1])
-                    td[n_td, 3] = (Ta + Va + Ua) + fr * ((Tb + Vb + Ub) - (Ta + Va + Ua))
-                    td[n_td, 4] = y[n - 1] + fr * (yn[n - 1] - y[n - 1])
+                    _touchdown(y, yn, t, dt, i, fk_old, fk, ch, prm, armed, latched, td, n_td)
                     n_td += 1
                     last_foot = i
                     t_last = t_new
@@ -581,25 +617,16 @@ def run(
                 stats[s_idx, ST_SCUFFS] += 1
             prev_contact[i] = armed[i] and pen
             prev_pen[i] = pen
-        for j in range(nk):
-            phi = yn[2 + knees[j, 1]] - yn[2 + knees[j, 0]]
-            if not latched[j]:
-                if latch_arm[j] and phi >= 0.0:
-                    latched[j] = True
-                elif phi < -prm[P_PHIARM]:
-                    latch_arm[j] = True
+        _update_latches(yn, knees, prm, latched, latch_arm)
         for i in range(n):
             y[i] = yn[i]
         t = t_new
         if new_td and n_td > n_strides:
             status = RUN_DONE
             break
-        hip_h = y[0] * nx + y[1] * ny
-        if hip_h < 0.5 * L:
-            # fell: forward if the hip is ahead of the stance contact
-            st_i = last_foot
-            s_hip = y[0] * math.cos(gam) - y[1] * math.sin(gam)
-            status = RUN_FELL_FORWARD if s_hip > fk[st_i, 1] else RUN_FELL_BACKWARD
+        fell = _fall_status(y, fk, last_foot, prm)
+        if fell >= 0:
+            status = fell
             break
         if t - t_last > t_stride_max:
             status = RUN_TIMEOUT
