@@ -6,8 +6,15 @@
 2. The kneed-walker fixed point from a nearby guess (target < 0.2 s).
 3. A 200 x 200 basin slice of the compass gait, up to 20 strides per cell, on all cores
    (target < 60 s on 2 cores).
+4. ``--only fuzz``: the issue-14 robustness run, ``simulate(state, strides=5)`` from 24 000 seeded
+   random states (compass 10 000, kneed 10 000, simplest 2 000, rimless 2 000) with the default
+   budgets: hangs (calls over the budget), inconsistent results and the slowest call.
 
-Run: ``python benchmarks/bench_passive.py [--quick]``.
+Stride times (1.) are the minimum over repeats of the mean of 200 calls of ``model.stride`` (the
+Python entry point, with its state check); on a shared machine compare only numbers from the
+same run.
+
+Run: ``python benchmarks/bench_passive.py [--quick] [--only stride|gait|basin|fuzz]``.
 """
 
 from __future__ import annotations
@@ -82,30 +89,78 @@ def scipy_kneed_stride(x0, p):
     return kneed_heel(x, p)[0], r1.t_events[0][0] + r2.t_events[0][0]
 
 
-def timeit(fn, n):
+def timeit(fn, n, repeat=1):
     fn()  # warm-up (compilation)
-    t0 = time.perf_counter()
-    for _ in range(n):
-        out = fn()
-    return (time.perf_counter() - t0) / n, out
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            out = fn()
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best, out
+
+
+def fuzz() -> None:
+    from bipedlab.passive._fuzz import STRIDES, check_many
+    from bipedlab.passive._model import WALL_BUDGET_PER_STRIDE
+
+    limit = STRIDES * WALL_BUDGET_PER_STRIDE + 1.0
+    total_bad = total_hang = 0
+    t_all = time.perf_counter()
+    for name, n in (("compass", 10_000), ("kneed", 10_000), ("simplest", 2000), ("rimless", 2000)):
+        t0 = time.perf_counter()
+        res = check_many(name, n, seed=2026)
+        hangs = 0 if res["slowest"] < limit else 1
+        total_bad += len(res["bad"])
+        total_hang += hangs
+        print(
+            f"fuzz {name:8s} {n:6d} states in {time.perf_counter() - t0:5.1f} s: "
+            f"{len(res['bad'])} inconsistent, slowest call {res['slowest'] * 1e3:.1f} ms "
+            f"(limit {limit:.0f} s); outcomes {res['counts']}"
+        )
+    print(
+        f"fuzz total: 24000 states in {time.perf_counter() - t_all:.1f} s, "
+        f"{total_hang} model(s) with a call over the limit, {total_bad} inconsistent results"
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="smaller basin (60 x 60)")
+    ap.add_argument("--only", choices=("stride", "gait", "basin", "fuzz"), help="one part only")
     args = ap.parse_args()
     print(f"cores: {os.cpu_count()}")
+    if args.only == "fuzz":
+        fuzz()
+        return
+    if args.only in (None, "stride"):
+        strides()
+    if args.only in (None, "gait"):
+        gait()
+    if args.only in (None, "basin"):
+        basin(args.quick)
+
+
+def strides() -> None:
+    for name in ("rimless", "simplest"):
+        m = get_model(name)
+        x = m.find_gait().state
+        t_ours, _ = timeit(lambda m=m, x=x: m.stride(x, rtol=RTOL, atol=ATOL), 200, repeat=5)
+        print(f"{name:8s} stride: bipedlab {t_ours * 1e6:8.1f} us")
     for name, base in (("compass", scipy_compass_stride), ("kneed", scipy_kneed_stride)):
         m = get_model(name)
         g = m.find_gait()
         x = g.state
-        t_ours, r = timeit(lambda m=m, x=x: m.stride(x, rtol=RTOL, atol=ATOL), 200)
+        t_ours, r = timeit(lambda m=m, x=x: m.stride(x, rtol=RTOL, atol=ATOL), 200, repeat=5)
         t_base, (y_base, T_base) = timeit(lambda base=base, x=x, m=m: base(x.copy(), m._p), 5)
         agree = np.max(np.abs(r.state - y_base))
         print(
             f"{name:8s} stride: bipedlab {t_ours * 1e6:8.1f} us | solve_ivp {t_base * 1e3:7.2f} ms | "
             f"ratio {t_base / t_ours:6.0f}x | states agree to {agree:.1e}, periods {abs(r.period - T_base):.1e}"
         )
+
+
+def gait() -> None:
     m = get_model("kneed")
     g = m.find_gait()
     guess = g.section + np.array([5e-3, -5e-3, 5e-3])
@@ -117,11 +172,14 @@ def main() -> None:
         f"kneed fixed point from a guess 5e-3 away: {dt * 1e3:.1f} ms ({g2.newton_iterations} Newton "
         f"iterations, residual {g2.residual:.1e}); target < 200 ms"
     )
+
+
+def basin(quick: bool) -> None:
     c = get_model("compass")
     gc_ = c.find_gait()
-    n = 60 if args.quick else 200
+    n = 60 if quick else 200
     for workers in (1, os.cpu_count() or 1):
-        if workers == 1 and not args.quick:
+        if workers == 1 and not quick:
             continue
         t0 = time.perf_counter()
         b = basin_slice(c, gc_, n=n, strides=20, workers=workers)

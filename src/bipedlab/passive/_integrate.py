@@ -14,11 +14,14 @@ A guard is *armed* only after it has been seen strictly on its pre-crossing side
 ``ARM_EPS``); this makes restarting exactly on a guard surface (after an impact, after a
 scuff) safe. ``dirs[i]`` selects crossings: -1 from + to -, +1 from - to +, 0 both.
 
-The integrator knows no model: it receives the model's vector field and guard functions as
-compiled first-class functions of the signature :data:`SYSTEM_FN` (``f(y, p, out) -> None``),
-declare them with :func:`system_fn`. Because the functions are passed with an explicit type
-(``numba.types.FunctionType``), the integrator and every model's stride compile once and are
-cached on disk like any other numba function.
+The integrator knows no model. A model declares each continuous phase as a *system*: a small
+named-tuple type (its value carries nothing; its type is the key) registered with
+:func:`register_system` together with the phase's vector field ``rhs(y, p, out)`` and guard
+functions ``guard(y, p, out)``. ``integrate(system, ...)`` is compiled once per system type, with
+the model's functions resolved at compile time (inlined like hand-written code) and cached on
+disk like any other numba function. (Passing the functions themselves as first-class values
+costs an indirect call per evaluation and, from Python, a lookup per call, and makes the caller
+uncacheable; a type key has neither cost.)
 
 Every call is bounded: by a time limit in the model's time, by a budget of integrator steps
 (accepted or rejected) and by a wall-clock deadline (checked every :data:`WALL_CHECK_EVERY`
@@ -35,7 +38,7 @@ import time
 
 import numba as nb
 import numpy as np
-from numba import types as nt
+from numba.extending import overload
 from scipy.integrate._ivp.rk import DOP853 as _DOP
 
 from bipedlab.passive import _status as S
@@ -60,67 +63,61 @@ FAILED_NONFINITE = 3  # step size underflow because the step's error estimate wa
 STEP_BUDGET = 4
 WALL_BUDGET = 5
 
-_VEC = nt.float64[::1]
-#: signature of a model's vector field ``rhs(y, p, out)`` and guards ``guard(y, p, out)``
-SYSTEM_FN = nt.void(_VEC, _VEC, _VEC)
-_FN = nt.FunctionType(SYSTEM_FN)
-
 _jit = nb.njit(cache=True)
 
+#: decorator of a model's vector field and guard functions: compiled, and inlined (at numba IR
+#: level) into the integrator, so that a model's functions cost what hand-inlined code costs
+system_function = nb.njit(cache=True, inline="always")
 
-def system_fn(fn):
-    """Compile ``fn(y, p, out)`` (state, parameter vector, output; float64 C arrays) as a model
-    function the integrator accepts (vector field or guards)."""
-    return nb.njit(SYSTEM_FN, cache=True)(fn)
-
-
-class SystemFunction:
-    """A compiled :func:`system_fn` as a first-class function value for calls from Python.
-
-    Passing a numba dispatcher to a compiled function as a ``FunctionType`` argument makes numba
-    look up its address on every call (~30 us each); this holds the address, looked up once,
-    and exposes it through numba's wrapper-address protocol.
-    """
-
-    _numba_type_ = _FN
-
-    def __init__(self, dispatcher) -> None:
-        from numba.experimental.function_type import _get_wrapper_address
-
-        self.dispatcher = dispatcher
-        self._address = _get_wrapper_address(dispatcher, SYSTEM_FN)
-
-    def __wrapper_address__(self) -> int:
-        return self._address
-
-    def signature(self):
-        return SYSTEM_FN
-
-    def __call__(self, y, p, out) -> None:
-        self.dispatcher(y, p, out)
+_RHS: dict[type, object] = {}
+_GUARD: dict[type, object] = {}
 
 
-def system(*functions) -> tuple[SystemFunction, ...]:
-    """A model's system functions (vector fields and guards, in its stride's argument order), as
-    passed to the stride from Python."""
-    return tuple(SystemFunction(f) for f in functions)
+def register_system(system_type: type, rhs, guard) -> None:
+    """Declare a model phase: ``system_type`` (a ``NamedTuple`` class, the key) integrates the
+    vector field ``rhs(y, p, out)`` (fills ``out = dy/dt``) with the guards ``guard(y, p, out)``
+    (fills ``out[:n_guard]``), both decorated with :data:`system_function`."""
+    _RHS[system_type] = rhs
+    _GUARD[system_type] = guard
 
 
-def stride_signature(n_functions: int) -> tuple:
-    """Argument types of a model's compiled stride: its ``n_functions`` system functions (vector
-    fields and guards, passed in as first-class functions so that the stride stays cacheable),
-    then ``y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y``."""
-    return (_FN,) * n_functions + (
-        _VEC,  # y0
-        _VEC,  # p
-        nt.float64,  # rtol
-        nt.float64,  # atol
-        nt.float64,  # t_max
-        nt.int64,  # max_steps
-        nt.float64,  # deadline
-        _VEC,  # rec_t
-        nt.float64[:, ::1],  # rec_y
-    )
+def system_rhs(system, y, p, out):
+    """``rhs`` of the registered ``system`` (compiled code only)."""
+    raise NotImplementedError("system_rhs is only callable from compiled code")
+
+
+def system_guard(system, y, p, out):
+    """``guard`` of the registered ``system`` (compiled code only)."""
+    raise NotImplementedError("system_guard is only callable from compiled code")
+
+
+def _registered(table: dict, system):
+    cls = getattr(system, "instance_class", None)
+    return table.get(cls) if cls is not None else None
+
+
+@overload(system_rhs, jit_options={"cache": True}, inline="always")
+def _system_rhs(system, y, p, out):
+    fn = _registered(_RHS, system)
+    if fn is None:
+        return None
+
+    def impl(system, y, p, out):
+        fn(y, p, out)
+
+    return impl
+
+
+@overload(system_guard, jit_options={"cache": True}, inline="always")
+def _system_guard(system, y, p, out):
+    fn = _registered(_GUARD, system)
+    if fn is None:
+        return None
+
+    def impl(system, y, p, out):
+        fn(y, p, out)
+
+    return impl
 
 
 @_jit
@@ -132,7 +129,7 @@ def wall_clock():
 
 
 @_jit
-def _rk_step(rhs, y, h, p, K, ynew):
+def _rk_step(system, y, h, p, K, ynew):
     """One DOP853 step of size h from y (K[0] must hold f(y)); fills K[1:13] and ynew."""
     n = y.shape[0]
     tmp = K[_NS]  # scratch: K[12] is overwritten by f(ynew) below
@@ -142,13 +139,13 @@ def _rk_step(rhs, y, h, p, K, ynew):
             for j in range(s):
                 acc += _A[s, j] * K[j, i]
             tmp[i] = y[i] + h * acc
-        rhs(tmp, p, K[s])
+        system_rhs(system, tmp, p, K[s])
     for i in range(n):
         acc = 0.0
         for j in range(_NS):
             acc += _B[j] * K[j, i]
         ynew[i] = y[i] + h * acc
-    rhs(ynew, p, K[_NS])
+    system_rhs(system, ynew, p, K[_NS])
 
 
 @_jit
@@ -205,14 +202,14 @@ def _crossed(g0, g1, d):
 
 
 @_jit
-def _gdense(guard, i, y, ynew, h, K, p, theta, yint, gbuf):
+def _gdense(system, i, y, ynew, h, K, p, theta, yint, gbuf):
     _dense(y, ynew, h, K, theta, yint)
-    guard(yint, p, gbuf)
+    system_guard(system, yint, p, gbuf)
     return gbuf[i]
 
 
 @_jit
-def _locate(guard, i, y, ynew, h, K, p, g0, g1, yint):
+def _locate(system, i, y, ynew, h, K, p, g0, g1, yint):
     """Root of guard i on the dense output in theta in (0, 1] (Illinois method)."""
     gbuf = np.empty(MAX_GUARDS)
     a, fa = 0.0, g0
@@ -222,7 +219,7 @@ def _locate(guard, i, y, ynew, h, K, p, g0, g1, yint):
     c = b
     for _ in range(200):
         c = (a * fb - b * fa) / (fb - fa)
-        fc = _gdense(guard, i, y, ynew, h, K, p, c, yint, gbuf)
+        fc = _gdense(system, i, y, ynew, h, K, p, c, yint, gbuf)
         if fc == 0.0 or abs(b - a) < tol:
             break
         if (fc > 0.0) == (fb > 0.0):
@@ -242,7 +239,7 @@ def _locate(guard, i, y, ynew, h, K, p, g0, g1, yint):
 
 
 @_jit
-def _polish(rhs, guard, i, y, h, theta, K0, p, g_start, g_end):
+def _polish(system, i, y, h, theta, K0, p, g_start, g_end):
     """Secant iterations on true RK steps from y so that guard i vanishes at the event state.
 
     The iterates stay inside the bracket ``(0, h]`` of the accepted step, whose ends have the
@@ -259,8 +256,8 @@ def _polish(rhs, guard, i, y, h, theta, K0, p, g_start, g_end):
     pre_positive = g_start > 0.0
     lo, hi = 0.0, h
     s1 = theta * h
-    _rk_step(rhs, y, s1, p, K, ye)
-    guard(ye, p, gbuf)
+    _rk_step(system, y, s1, p, K, ye)
+    system_guard(system, ye, p, gbuf)
     f1 = gbuf[i]
     if f1 == 0.0:
         return s1, ye
@@ -269,8 +266,8 @@ def _polish(rhs, guard, i, y, h, theta, K0, p, g_start, g_end):
     else:
         hi = s1
     s0 = s1 * (1.0 - 1e-7) if s1 > 0 else 1e-12
-    _rk_step(rhs, y, s0, p, K, ye)
-    guard(ye, p, gbuf)
+    _rk_step(system, y, s0, p, K, ye)
+    system_guard(system, ye, p, gbuf)
     f0 = gbuf[i]
     if f0 != 0.0 and s0 > lo and s0 < hi:
         if (f0 > 0.0) == pre_positive:
@@ -285,8 +282,8 @@ def _polish(rhs, guard, i, y, h, theta, K0, p, g_start, g_end):
             s2 = 0.5 * (lo + hi)
         s0, f0 = s1, f1
         s1 = s2
-        _rk_step(rhs, y, s1, p, K, ye)
-        guard(ye, p, gbuf)
+        _rk_step(system, y, s1, p, K, ye)
+        system_guard(system, ye, p, gbuf)
         f1 = gbuf[i]
         if f1 != 0.0:
             if (f1 > 0.0) == pre_positive:
@@ -297,34 +294,13 @@ def _polish(rhs, guard, i, y, h, theta, K0, p, g_start, g_end):
             break
     if not (s1 > 0.0 and s1 <= h):  # cannot happen with the bracket; kept as a guarantee
         s1 = hi
-        _rk_step(rhs, y, s1, p, K, ye)
+        _rk_step(system, y, s1, p, K, ye)
     return s1, ye
 
 
-_INTEGRATE_SIG = (
-    _FN,  # rhs
-    _FN,  # guard
-    nt.int64,  # n_guard
-    nt.int64[::1],  # dirs
-    _VEC,  # y0
-    nt.float64,  # t0
-    nt.float64,  # t_max
-    _VEC,  # p
-    nt.float64,  # rtol
-    nt.float64,  # atol
-    nt.float64,  # h0
-    _VEC,  # rec_t
-    nt.float64[:, ::1],  # rec_y
-    nt.int64,  # rec_n0
-    nt.int64,  # max_steps
-    nt.float64,  # deadline
-)
-
-
-@nb.njit(_INTEGRATE_SIG, cache=True)
+@_jit
 def integrate(
-    rhs,
-    guard,
+    system,
     n_guard,
     dirs,
     y0,
@@ -343,8 +319,8 @@ def integrate(
     """Integrate from ``y0`` at time ``t0`` until a guard event, ``t_max`` or a budget.
 
     Args:
-        rhs: The vector field, ``rhs(y, p, out)`` (a :func:`system_fn`).
-        guard: The guard functions, ``guard(y, p, out)`` fills ``out[:n_guard]``.
+        system: A registered system (:func:`register_system`): its type selects the vector
+            field and the guards.
         n_guard: Number of guards (<= ``MAX_GUARDS``).
         dirs: Crossing direction per guard (-1, 0, +1).
         y0: Initial state.
@@ -371,8 +347,8 @@ def integrate(
     gv = np.empty(MAX_GUARDS)
     gnew = np.empty(MAX_GUARDS)
     armed = np.zeros(MAX_GUARDS, dtype=np.bool_)
-    rhs(y, p, K[0])
-    guard(y, p, gv)
+    system_rhs(system, y, p, K[0])
+    system_guard(system, y, p, gv)
     for i in range(n_guard):
         armed[i] = _arm(gv[i], dirs[i])
     t = t0
@@ -406,7 +382,7 @@ def integrate(
         if n_steps % WALL_CHECK_EVERY == WALL_CHECK_EVERY - 1 and wall_clock() > deadline:
             return WALL_BUDGET, t, y, -1, rec_n, n_steps
         n_steps += 1
-        _rk_step(rhs, y, h, p, K, ynew)
+        _rk_step(system, y, h, p, K, ynew)
         e5 = 0.0
         e3 = 0.0
         for i in range(n):
@@ -431,17 +407,17 @@ def integrate(
             h *= max(0.2, 0.9 * err**_EXP)
             continue
         # accepted step: look for guard crossings
-        guard(ynew, p, gnew)
+        system_guard(system, ynew, p, gnew)
         first = -1
         first_theta = 2.0
         for i in range(n_guard):
             if armed[i] and _crossed(gv[i], gnew[i], dirs[i]):
-                th = _locate(guard, i, y, ynew, h, K, p, gv[i], gnew[i], yint)
+                th = _locate(system, i, y, ynew, h, K, p, gv[i], gnew[i], yint)
                 if th < first_theta:
                     first_theta = th
                     first = i
         if first >= 0:
-            te, ye = _polish(rhs, guard, first, y, h, first_theta, K, p, gv[first], gnew[first])
+            te, ye = _polish(system, first, y, h, first_theta, K, p, gv[first], gnew[first])
             if rec_n < cap:
                 rec_t[rec_n] = t + te
                 rec_y[rec_n, :] = ye

@@ -230,9 +230,6 @@ class PassiveModel:
         steps, integrator status)."""
         raise NotImplementedError
 
-    #: the model's compiled system functions (vector fields, guards), passed to its stride
-    _system: ClassVar[tuple] = ()
-
     def rate_scale(self) -> float:
         """``sqrt(g / l)`` in the model's rate unit (l: leg length), the scale of the initial
         rates accepted by :meth:`check_physical_state`."""
@@ -342,27 +339,28 @@ class PassiveModel:
         wall = check_range("wall_budget", wall, 0.0, lo_open=True, unit="s")
         return steps, wall
 
-    def _stride(
+    def _no_rows(self) -> np.ndarray:
+        rows = self.__dict__.get("_no_rows_y")
+        if rows is None:
+            rows = self.__dict__["_no_rows_y"] = np.empty((0, len(self.state_names)))
+        return rows
+
+    def _raw_stride(
         self,
         y0: np.ndarray,
         rtol: float,
         atol: float,
-        record: bool = False,
-        max_steps: int = MAX_STEPS_PER_STRIDE,
-        wall_budget: float = WALL_BUDGET_PER_STRIDE,
-    ) -> StrideResult:
-        """One stride from a checked state, within the budgets."""
-        if record:
-            rec_t = np.empty(20000)
-            rec_y = np.empty((20000, len(self.state_names)))
-        else:
-            rec_t, rec_y = _NO_ROWS, self.__dict__.get("_no_rows")
-            if rec_y is None:
-                rec_y = self.__dict__["_no_rows"] = np.empty((0, len(self.state_names)))
+        max_steps: int,
+        wall_budget: float,
+        rec_t: np.ndarray,
+        rec_y: np.ndarray,
+    ) -> tuple:
+        """One stride from a checked state, within the budgets: ``(status, state, period, step,
+        scuffs, recorded rows, t_knee, steps, reason)``; a completed stride always has a
+        positive period and a finite state (else it is ``INTEGRATION_FAILED`` with the reason)."""
         deadline = time.perf_counter() + wall_budget
         try:
             out = self._stride_fn(
-                *self._system,
                 y0,
                 self._p,
                 rtol,
@@ -374,22 +372,37 @@ class PassiveModel:
                 rec_y,
             )
         except ZeroDivisionError:
-            return StrideResult(
-                status=Status.INTEGRATION_FAILED,
-                state=y0.copy(),
-                period=0.0,
-                step_length=0.0,
-                reason="division by zero in the compiled dynamics (singular mass matrix)",
-            )
+            reason = "division by zero in the compiled dynamics (singular mass matrix)"
+            return Status.INTEGRATION_FAILED, y0.copy(), 0.0, 0.0, 0, 0, -1.0, 0, reason
         code, y1, t_end, step, scuffs, rec_n, t_knee, n_steps, integ = out
-        status = CODES[int(code)]
-        reason = FAILURE_REASONS.get(int(integ), "") if status is Status.INTEGRATION_FAILED else ""
-        if status is Status.INTEGRATION_FAILED and not reason:
-            reason = "integrator failure"
-        if status.ok and not (t_end > 0.0 and math.isfinite(t_end)):
+        status = CODES[code]
+        reason = ""
+        if status is Status.INTEGRATION_FAILED:
+            reason = FAILURE_REASONS.get(integ, "integrator failure")
+        elif status is Status.WALKING and not (t_end > 0.0 and math.isfinite(t_end)):
             status, reason = Status.INTEGRATION_FAILED, f"non-positive stride period {t_end!r}"
         if not np.isfinite(y1).all():
             status, reason = Status.INTEGRATION_FAILED, "non-finite state at the end of the stride"
+        return status, y1, t_end, step, scuffs, rec_n, t_knee, n_steps, reason
+
+    def _stride(
+        self,
+        y0: np.ndarray,
+        rtol: float,
+        atol: float,
+        record: bool = False,
+        max_steps: int = MAX_STEPS_PER_STRIDE,
+        wall_budget: float = WALL_BUDGET_PER_STRIDE,
+    ) -> StrideResult:
+        """One stride from a checked state, within the budgets, as a :class:`StrideResult`."""
+        if record:
+            rec_t = np.empty(20000)
+            rec_y = np.empty((20000, len(self.state_names)))
+        else:
+            rec_t, rec_y = _NO_ROWS, self._no_rows()
+        status, y1, t_end, step, scuffs, rec_n, t_knee, n_steps, reason = self._raw_stride(
+            y0, rtol, atol, max_steps, wall_budget, rec_t, rec_y
+        )
         return StrideResult(
             status=status,
             state=y1,
@@ -461,7 +474,7 @@ class PassiveModel:
         dim = len(self.state_names)
         rec = _Rows(dim + 2) if record else None
         if rec is not None:
-            rec.append(np.concatenate([x, [np.nan, np.nan]]))
+            rec.append(x, math.nan, math.nan)
         status = Status.WALKING
         message = status.message
         t_total = 0.0
@@ -469,20 +482,24 @@ class PassiveModel:
         fail_t = None
         done = 0
         last_report = time.perf_counter()
+        no_t, no_y = _NO_ROWS, self._no_rows()
         for _ in range(n):
-            r = self._stride(x, rtol, atol, False, steps_budget, wall)
-            if not r.status.ok:
-                status, message = r.status, r.message
-                fail_t = t_total + max(r.period, 0.0)
-                if np.all(np.isfinite(r.state)):
-                    x = r.state
+            st, y1, period, step, *_, reason = self._raw_stride(
+                x, rtol, atol, steps_budget, wall, no_t, no_y
+            )
+            if st is not Status.WALKING:
+                status = st
+                message = f"{st.message}: {reason}" if reason else st.message
+                fail_t = t_total + max(float(period), 0.0)
+                if np.isfinite(y1).all():
+                    x = y1
                 break
-            t_total += r.period
-            distance += r.step_length
-            x = r.state
+            t_total += period
+            distance += step
+            x = y1
             done += 1
             if rec is not None:
-                rec.append(np.concatenate([x, [r.period, r.step_length]]))
+                rec.append(x, period, step)
             if progress is not None and time.perf_counter() - last_report > 0.1:
                 progress(done)
                 last_report = time.perf_counter()
@@ -498,8 +515,8 @@ class PassiveModel:
             step_lengths=table[1:, dim + 1].copy(),
             time_of_failure=fail_t,
             message=message,
-            total_time=t_total,
-            total_distance=distance,
+            total_time=float(t_total),
+            total_distance=float(distance),
         )
 
     # --- gait analysis ----------------------------------------------------------------------
@@ -678,10 +695,14 @@ class _Rows:
         self._a = np.empty((64, width))
         self._n = 0
 
-    def append(self, row: np.ndarray) -> None:
+    def append(self, state: np.ndarray, period: float, step: float) -> None:
+        """Add a row ``(state..., period, step)``."""
         if self._n == self._a.shape[0]:
             self._a = np.concatenate([self._a, np.empty_like(self._a)])
-        self._a[self._n] = row
+        row = self._a[self._n]
+        row[:-2] = state
+        row[-2] = period
+        row[-1] = step
         self._n += 1
 
     def array(self) -> np.ndarray:

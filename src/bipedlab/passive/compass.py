@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -30,10 +31,9 @@ from bipedlab.passive._integrate import (
     end_status,
     impact_kkt,
     integrate,
+    register_system,
     solve2,
-    stride_signature,
-    system,
-    system_fn,
+    system_function,
 )
 from bipedlab.passive._model import (
     MAX_GRAVITY,
@@ -115,7 +115,7 @@ GUARD_FOOT, GUARD_HIP = 0, 1
 N_GUARDS = 2
 
 
-@system_fn
+@system_function
 def rhs(y, p, out):
     """Swing phase: ``M(q) qdd = -h(q, qd)`` (generated from the Lagrangian)."""
     M00, M01, M11, h0, h1 = gen.swing_mh(y[:2], y[2:], p)
@@ -126,12 +126,22 @@ def rhs(y, p, out):
     out[3] = a1
 
 
-@system_fn
+@system_function
 def guard(y, p, out):
     L = p[P_A] + p[P_B]
     gam = p[P_GAMMA]
     out[GUARD_FOOT] = L * (math.cos(y[0] + gam) - math.cos(y[1] + gam))  # swing foot height
     out[GUARD_HIP] = L * math.cos(y[0] + gam) - 0.2 * L
+
+
+class CompassSwing(NamedTuple):
+    """The compass gait's swing phase (a type key, see ``register_system``)."""
+
+    phase: int = 0
+
+
+register_system(CompassSwing, rhs, guard)
+SWING = CompassSwing()
 
 
 @_jit
@@ -162,8 +172,8 @@ def heel_strike(y, p):
     return out, vn
 
 
-@nb.njit(stride_signature(2), cache=True)
-def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
+@_jit
+def stride(y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
     L = p[P_A] + p[P_B]
     gam = p[P_GAMMA]
     y = y0.copy()
@@ -174,8 +184,7 @@ def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec
     dirs = np.array([0, -1])
     while True:
         st, t, y, which, rec_n, n = integrate(
-            rhs,
-            guard,
+            SWING,
             N_GUARDS,
             dirs,
             y,
@@ -224,7 +233,6 @@ class CompassGait(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
-    _system = system(rhs, guard)
 
     def rate_scale(self) -> float:
         return math.sqrt(self.params.g / self.params.leg_length)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -44,11 +45,10 @@ from bipedlab.passive._integrate import (
     end_status,
     impact_kkt,
     integrate,
+    register_system,
     solve2,
     solve3,
-    stride_signature,
-    system,
-    system_fn,
+    system_function,
 )
 from bipedlab.passive._model import (
     MAX_GRAVITY,
@@ -255,13 +255,26 @@ L_FOOT, L_HIP = 0, 1
 N_GUARDS_LOCKED = 2
 
 
-@system_fn
+@_jit
+def _unlocked_mh(y, p):
+    """Mass matrix and bias of the unlocked phase (point-foot variant when R = 0)."""
+    if p[P_R] == 0.0:
+        return gen.unlocked_mh_point(y[:3], y[3:], p)
+    return gen.unlocked_mh(y[:3], y[3:], p)
+
+
+@_jit
+def _locked_mh(y, p):
+    """Mass matrix and bias of the locked phase (point-foot variant when R = 0)."""
+    if p[P_R] == 0.0:
+        return gen.locked_mh_point(y[:2], y[3:5], p)
+    return gen.locked_mh(y[:2], y[3:5], p)
+
+
+@system_function
 def rhs_unlocked(y, p, out):
     """Swing knee free: ``M(q) qdd = -h`` in (th1, th2, th3)."""
-    if p[P_R] == 0.0:
-        M00, M01, M02, M11, M12, M22, h0, h1, h2 = gen.unlocked_mh_point(y[:3], y[3:], p)
-    else:
-        M00, M01, M02, M11, M12, M22, h0, h1, h2 = gen.unlocked_mh(y[:3], y[3:], p)
+    M00, M01, M02, M11, M12, M22, h0, h1, h2 = _unlocked_mh(y, p)
     a0, a1, a2 = solve3(M00, M01, M02, M11, M12, M22, -h0, -h1, -h2)
     out[0] = y[3]
     out[1] = y[4]
@@ -271,13 +284,10 @@ def rhs_unlocked(y, p, out):
     out[5] = a2
 
 
-@system_fn
+@system_function
 def rhs_locked(y, p, out):
     """Swing knee locked: ``M(q) qdd = -h`` in (th1, th2); th3 follows th2."""
-    if p[P_R] == 0.0:
-        M00, M01, M11, h0, h1 = gen.locked_mh_point(y[:2], y[3:5], p)
-    else:
-        M00, M01, M11, h0, h1 = gen.locked_mh(y[:2], y[3:5], p)
+    M00, M01, M11, h0, h1 = _locked_mh(y, p)
     a0, a1 = solve2(M00, M01, M11, -h0, -h1)
     out[0] = y[3]
     out[1] = y[4]
@@ -287,7 +297,7 @@ def rhs_locked(y, p, out):
     out[5] = a1
 
 
-@system_fn
+@system_function
 def guard_unlocked(y, p, out):
     out[U_KNEE] = y[2] - y[1]  # knee angle: < 0 flexed, crossing 0 upwards = knee strike
     s, h = kneed_swing_foot(y[0], y[1], y[2], p)
@@ -295,11 +305,29 @@ def guard_unlocked(y, p, out):
     out[U_HIP] = kneed_hip_height(y[0], p) - 0.2 * kneed_leg(p)[2]
 
 
-@system_fn
+@system_function
 def guard_locked(y, p, out):
     s, h = kneed_swing_foot(y[0], y[1], y[1], p)
     out[L_FOOT] = h
     out[L_HIP] = kneed_hip_height(y[0], p) - 0.2 * kneed_leg(p)[2]
+
+
+class KneedUnlocked(NamedTuple):
+    """The kneed walker's phase with the swing knee free (a type key, see ``register_system``)."""
+
+    phase: int = 0
+
+
+class KneedLocked(NamedTuple):
+    """The kneed walker's phase with the swing knee locked (a type key)."""
+
+    phase: int = 1
+
+
+register_system(KneedUnlocked, rhs_unlocked, guard_unlocked)
+register_system(KneedLocked, rhs_locked, guard_locked)
+UNLOCKED = KneedUnlocked()
+LOCKED = KneedLocked()
 
 
 @_jit
@@ -374,10 +402,8 @@ def _fell(y, p):
     return S.FELL_FORWARD if y[0] + p[P_GAMMA] < 0.0 else S.FELL_BACKWARD
 
 
-@nb.njit(stride_signature(4), cache=True)
-def stride(
-    rhs_u, guard_u, rhs_l, guard_l, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y
-):
+@_jit
+def stride(y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
     y = y0.copy()
     t = 0.0
     rec_n = 0
@@ -391,8 +417,7 @@ def stride(
     # unlocked knee
     while True:
         st, t, y, which, rec_n, n = integrate(
-            rhs_u,
-            guard_u,
+            UNLOCKED,
             N_GUARDS_UNLOCKED,
             dirs_u,
             y,
@@ -432,8 +457,7 @@ def stride(
     # locked knee
     while True:
         st, t, y, which, rec_n, n = integrate(
-            rhs_l,
-            guard_l,
+            LOCKED,
             N_GUARDS_LOCKED,
             dirs_l,
             y,
@@ -482,7 +506,6 @@ class KneedWalker(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
-    _system = system(rhs_unlocked, guard_unlocked, rhs_locked, guard_locked)
 
     def rate_scale(self) -> float:
         return math.sqrt(self.params.g / self.params.leg_length)

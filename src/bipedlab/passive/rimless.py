@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -24,9 +25,8 @@ from bipedlab.passive._integrate import (
     EVENT,
     end_status,
     integrate,
-    stride_signature,
-    system,
-    system_fn,
+    register_system,
+    system_function,
 )
 from bipedlab.passive._model import (
     MAX_GRAVITY,
@@ -92,17 +92,27 @@ GUARD_NEXT_SPOKE, GUARD_ROLLED_BACK = 0, 1
 N_GUARDS = 2
 
 
-@system_fn
+@system_function
 def rhs(y, p, out):
     """Inverted pendulum on the stance spoke."""
     out[0] = y[1]
     out[1] = p[P_G] / p[P_L] * math.sin(y[0])
 
 
-@system_fn
+@system_function
 def guard(y, p, out):
     out[GUARD_NEXT_SPOKE] = y[0] + p[P_GAMMA] + p[P_ALPHA]  # next spoke lands at -gamma - alpha
     out[GUARD_ROLLED_BACK] = y[0] - (p[P_ALPHA] - p[P_GAMMA])
+
+
+class RimlessRoll(NamedTuple):
+    """The rimless wheel's rolling on one spoke (a type key, see ``register_system``)."""
+
+    phase: int = 0
+
+
+register_system(RimlessRoll, rhs, guard)
+ROLL = RimlessRoll()
 
 
 @_jit
@@ -114,12 +124,11 @@ def spoke_impact(y, p):
     return out
 
 
-@nb.njit(stride_signature(2), cache=True)
-def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
+@_jit
+def stride(y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
     dirs = np.array([-1, 1])
     st, t, y, which, rec_n, n = integrate(
-        rhs,
-        guard,
+        ROLL,
         N_GUARDS,
         dirs,
         y0.copy(),
@@ -155,7 +164,6 @@ class RimlessWheel(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
-    _system = system(rhs, guard)
 
     def rate_scale(self) -> float:
         return math.sqrt(self.params.g / self.params.l)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -33,9 +34,8 @@ from bipedlab.passive._integrate import (
     EVENT,
     end_status,
     integrate,
-    stride_signature,
-    system,
-    system_fn,
+    register_system,
+    system_function,
 )
 from bipedlab.passive._model import PassiveModel, slope_field
 
@@ -77,7 +77,7 @@ GUARD_FOOT, GUARD_HIP = 0, 1
 N_GUARDS = 2
 
 
-@system_fn
+@system_function
 def rhs(y, p, out):
     """Garcia et al. 1998, eqs. (3)-(4); time unit sqrt(l/g)."""
     th, ph, thd = y[0], y[1], y[2]
@@ -89,10 +89,20 @@ def rhs(y, p, out):
     out[3] = thdd + thd * thd * math.sin(ph) - math.cos(th - gam) * math.sin(ph)
 
 
-@system_fn
+@system_function
 def guard(y, p, out):
     out[GUARD_FOOT] = math.cos(y[0]) - math.cos(y[0] - y[1])  # swing foot height (units of l)
     out[GUARD_HIP] = math.cos(y[0]) - 0.2
+
+
+class SimplestSwing(NamedTuple):
+    """The simplest walker's single continuous phase (a type key, see ``register_system``)."""
+
+    phase: int = 0
+
+
+register_system(SimplestSwing, rhs, guard)
+SWING = SimplestSwing()
 
 
 @_jit
@@ -108,8 +118,8 @@ def heel_strike(y):
     return out
 
 
-@nb.njit(stride_signature(2), cache=True)
-def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
+@_jit
+def stride(y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec_y):
     y = y0.copy()
     t = 0.0
     rec_n = 0
@@ -118,8 +128,7 @@ def stride(rhs, guard, y0, p, rtol, atol, t_max, max_steps, deadline, rec_t, rec
     dirs = np.array([0, -1])
     while True:
         st, t, y, which, rec_n, n = integrate(
-            rhs,
-            guard,
+            SWING,
             N_GUARDS,
             dirs,
             y,
@@ -168,7 +177,6 @@ class SimplestWalker(PassiveModel):
         self._p = self.params.vector()
 
     _stride_fn = staticmethod(stride)
-    _system = system(rhs, guard)
 
     def rate_scale(self) -> float:
         return 1.0  # rates in units of sqrt(g/l)
