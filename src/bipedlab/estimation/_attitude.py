@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 
@@ -41,7 +42,7 @@ class AttitudeKalmanParams:
     initial_angle_std: float = 0.1
     initial_bias_std: float = 0.02
     estimate_bias: bool = True
-    g: float = 9.81
+    g: float = GRAVITY
 
     def __post_init__(self) -> None:
         check_range("gyro_noise", self.gyro_noise, 0.0, 10.0, lo_open=True, unit="rad/s/sqrt(Hz)")

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab.experiments._landing_metrics import landing_energy
 
 __all__ = ["energy_series", "write_figures"]
@@ -108,7 +109,7 @@ def write_figures(
                 lw=1,
                 label=f"{s} (FSR sum, filtered)",
             )
-        ax.axhline(res.mass_kg * 9.81, color="k", lw=0.8, ls=":", label="weight m g")
+        ax.axhline(res.mass_kg * GRAVITY, color="k", lw=0.8, ls=":", label="weight m g")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("force f [N]")
         ax.set_title(f"Landing force, {title}")
@@ -160,7 +161,7 @@ def write_figures(
         for j, s in enumerate(_SIDES):
             px = df[f"true_foot_pos_{s}_x"].to_numpy()[sel]
             py = df[f"true_foot_pos_{s}_y"].to_numpy()[sel]
-            loaded = df[f"true_foot_fz_{s}"].to_numpy()[sel] > 0.02 * res.mass_kg * 9.81
+            loaded = df[f"true_foot_fz_{s}"].to_numpy()[sel] > 0.02 * res.mass_kg * GRAVITY
             edges = np.flatnonzero(np.diff(np.r_[0, loaded.astype(int), 0]))
             for a, b in zip(edges[::2], edges[1::2], strict=True):
                 i = (a + b - 1) // 2
@@ -187,7 +188,7 @@ def write_figures(
         t = df["t"].to_numpy()[sel]
         for j, s in enumerate(_SIDES):
             ax.plot(t, df[f"lc_force_{j}"].to_numpy()[sel], color=_COLORS[j], lw=0.9, label=s)
-        ax.axhline(res.mass_kg * 9.81, color="k", lw=0.8, ls=":")
+        ax.axhline(res.mass_kg * GRAVITY, color="k", lw=0.8, ls=":")
         ax.set_ylabel("f [N]")
         ax.set_title(_TITLES.get(c, c), fontsize=9)
         ax.legend(fontsize=7)

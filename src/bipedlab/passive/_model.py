@@ -18,6 +18,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab._errors import ParameterError, StateError
 from bipedlab._params import check_range
 from bipedlab.passive._integrate import FAILURE_REASONS
@@ -710,7 +711,7 @@ class _Rows:
 
 
 #: standard gravity [m/s^2], the default ``g`` of every dimensional passive model (one definition)
-STANDARD_GRAVITY = 9.81
+STANDARD_GRAVITY = GRAVITY
 #: physical parameter bounds shared by the models: masses [kg], lengths [m], gravity [m/s^2]
 MAX_MASS = 1e6
 MAX_LENGTH = 1e3

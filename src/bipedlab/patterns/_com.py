@@ -8,11 +8,12 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from bipedlab._constants import GRAVITY
 from bipedlab._params import check_range
 
 
 def lipm_com(
-    knot_t: np.ndarray, knot_p: np.ndarray, t: np.ndarray, z_c: float, g: float = 9.81
+    knot_t: np.ndarray, knot_p: np.ndarray, t: np.ndarray, z_c: float, g: float = GRAVITY
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Bounded solution of the linear inverted pendulum ``x'' = (g/z_c)(x - p)`` for a
     piecewise-linear ZMP ``p`` (per horizontal axis), evaluated exactly at times ``t``.
@@ -98,7 +99,7 @@ def preview_gains(
     preview_time: float = 1.6,
     q_e: float = 1.0,
     r: float = 1e-6,
-    g: float = 9.81,
+    g: float = GRAVITY,
 ) -> PreviewGains:
     """Riccati gains of the ZMP preview servo (Kajita 2003 eqs. 12-17).
 

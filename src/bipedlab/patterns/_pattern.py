@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab._params import check_range
 from bipedlab.kinematics import LegGeometry, ReachabilityError, leg_ik, rpy_to_matrix
 from bipedlab.patterns._com import lipm_com, preview_com, preview_gains
@@ -227,7 +228,7 @@ def lipm_pattern(
     *,
     swing: SwingProfile | None = None,
     body_offset: Any = None,
-    g: float = 9.81,
+    g: float = GRAVITY,
 ) -> WalkingPattern:
     """Walking pattern from the 3-D linear inverted pendulum mode (Kajita et al. 2001).
 
@@ -269,7 +270,7 @@ def preview_pattern(
     preview_time: float = 1.6,
     q_e: float = 1.0,
     r: float = 1e-6,
-    g: float = 9.81,
+    g: float = GRAVITY,
 ) -> WalkingPattern:
     """Walking pattern from ZMP preview control of the cart-table model (Kajita et al. 2003).
 

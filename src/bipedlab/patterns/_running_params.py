@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from bipedlab._constants import GRAVITY
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_int, check_range
 
@@ -54,7 +55,7 @@ class RunningPatternParams:
     start_stagger: float = 0.20
     t_stand: float = 0.5
     dt: float = 0.005
-    g: float = 9.81
+    g: float = GRAVITY
 
     def __post_init__(self) -> None:
         check_range("t_support", self.t_support, 0.0, 2.0, lo_open=True, unit="s")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab.robots import RobotDescription
 
 __all__ = ["plot_run"]
@@ -41,7 +42,7 @@ def plot_run(
     # ZMP with footprints (one rectangle per stance, at the foot's pose at mid-stance)
     fig, ax = plt.subplots(figsize=(9, 4))
     L, W = robot.sole.length, robot.sole.width
-    thr = 0.02 * robot.mass * 9.81
+    thr = 0.02 * robot.mass * GRAVITY
     for s, col in (("left", "tab:blue"), ("right", "tab:red")):
         loaded = df[f"true_foot_fz_{s}"].to_numpy() > thr
         edges = np.flatnonzero(np.diff(np.r_[0, loaded.astype(int), 0]))
@@ -72,7 +73,7 @@ def plot_run(
     for s, col in (("left", "tab:blue"), ("right", "tab:red")):
         ax.plot(t, df[f"foot_force_{s}_z"], color=col, lw=0.8, label=f"{s} measured")
         ax.plot(t, df[f"true_foot_fz_{s}"], color=col, lw=0.6, ls=":", label=f"{s} true")
-    ax.axhline(robot.mass * 9.81, color="k", lw=0.5, ls="--", label="m g")
+    ax.axhline(robot.mass * GRAVITY, color="k", lw=0.5, ls="--", label="m g")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("vertical force [N]")
     ax.legend(fontsize=7, ncol=5)

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab._errors import ParameterError, UnknownNameError
 from bipedlab._params import check_int
 from bipedlab.controllers import WalkingController, WalkingControllerParams
@@ -143,7 +144,7 @@ def zmp_statistics(
         dict with ``zmp`` (N, 2) (NaN where the feet carry < 2 % of the weight), ``margin``
         (N,) [m], ``inside_ratio``, ``min_margin``.
     """
-    w = robot.mass * 9.81
+    w = robot.mass * GRAVITY
     thr = 0.02 * w if contact_force is None else contact_force
     n = len(df)
     num = np.zeros((n, 2))

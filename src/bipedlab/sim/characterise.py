@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipedlab._constants import GRAVITY
 from bipedlab._errors import ParameterError
 from bipedlab._params import check_range
 from bipedlab.robots import RobotDescription, build_sole_mjcf, get_robot
@@ -30,7 +31,7 @@ from bipedlab.sim._mj import mujoco
 
 __all__ = ["DropResult", "slip_onset", "sole_drop", "torsional_limit"]
 
-_G = 9.81
+_G = GRAVITY
 
 #: Sliding speed that counts as "the sole slips" [m/s]; MuJoCo's soft friction lets a loaded
 #: sole creep at about 1 mm/s below the limit, so the threshold sits above that.
