@@ -132,18 +132,18 @@ def test_list_design_and_duplicates():
 
 
 def test_too_large_design_is_a_config_error():
-    cfg = parse_sweep_config(
-        {
-            "task": "toy",
-            "design": {
-                "kind": "grid",
-                "params": {
-                    "x": {"start": 0.0, "stop": 1.0, "num": 2000},
-                    "y": {"start": 0.0, "stop": 1.0, "num": 2000},
-                },
-            },
-        }
-    )
+    # checked when the file is read (its points are checked against the task's declaration)
     with pytest.raises(ConfigError) as info:
-        expand(cfg)
+        parse_sweep_config(
+            {
+                "task": "toy",
+                "design": {
+                    "kind": "grid",
+                    "params": {
+                        "x": {"start": 0.0, "stop": 1.0, "num": 2000},
+                        "y": {"start": 0.0, "stop": 1.0, "num": 2000},
+                    },
+                },
+            }
+        )
     assert info.value.field == "design"

@@ -74,7 +74,7 @@ def test_local_pool_and_dask_local_cluster_give_identical_results(tmp_path):
 
 def test_dask_local_cluster_listens_on_loopback_only():
     psutil = pytest.importorskip("psutil")
-    from bipedlab.sweep._executors import DaskBackend
+    from bipedlab.parallel import DaskBackend
 
     backend = DaskBackend(workers=1)
     try:
@@ -159,8 +159,8 @@ def test_compaction_journal_recovery_neither_loses_nor_doubles(tmp_path):
     """Simulate a crash after the merged file landed but before its sources were deleted."""
     import shutil
 
+    from bipedlab.parallel import run_task
     from bipedlab.sweep import get_task
-    from bipedlab.sweep._executors import run_task
     from bipedlab.sweep._store import ResultStore
 
     out = tmp_path / "o"

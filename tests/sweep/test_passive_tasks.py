@@ -6,8 +6,11 @@ import numpy as np
 import pytest
 
 from bipedlab import passive
-from bipedlab.sweep import load_results, parse_sweep_config, run_sweep
-from bipedlab.sweep._passive_tasks import passive_basin_point, passive_stride
+from bipedlab.sweep import get_task, load_results, parse_sweep_config, run_sweep
+
+# the tasks as the engine calls them: a parameter dict in, checked by the task's declaration
+passive_basin_point = get_task("passive_basin_point")
+passive_stride = get_task("passive_stride")
 
 
 def test_basin_sweep_matches_basin_slice(tmp_path):

@@ -154,7 +154,7 @@ def basin_slice(
             if progress:
                 progress(r + 1, n)
         return Basin((axes[0], axes[1]), xs, ys, codes, strides, zs)
-    from bipedlab.sweep._executors import make_backend
+    from bipedlab.parallel import make_backend
 
     backend = make_backend(executor, workers=workers, scheduler=scheduler)
     try:

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedlab.sweep._store import METRIC_PREFIX, PARAM_PREFIX
+from bipedlab.sweep import METRIC_PREFIX, PARAM_PREFIX
 
 #: Above this many distinct values an axis is binned instead of used as is.
 _MAX_LEVELS = 40

@@ -289,7 +289,7 @@ def build_report(directory: str | Path, *, title: str | None = None) -> Path:
         + "\n".join(body)
         + f"\n<script>{_JS}</script>\n</body></html>\n"
     )
-    from bipedlab.sweep._store import write_atomic
+    from bipedlab.sweep import write_atomic
 
     out = root / PAGE_NAME
     write_atomic(out, page.encode("utf-8"))

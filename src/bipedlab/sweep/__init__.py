@@ -29,10 +29,17 @@ from bipedlab.sweep._config import (
 )
 from bipedlab.sweep._design import Task, design_points, expand, task_id, task_seed
 from bipedlab.sweep._engine import run_sweep
+from bipedlab.sweep._params import Param
 from bipedlab.sweep._progress import SweepSummary
-from bipedlab.sweep._store import METRIC_PREFIX, PARAM_PREFIX, load_results, part_files
+from bipedlab.sweep._store import (
+    METRIC_PREFIX,
+    PARAM_PREFIX,
+    load_results,
+    part_files,
+    write_atomic,
+)
 from bipedlab.sweep._tasks import (
-    BUILTIN_TASKS,
+    ENTRY_POINT_GROUP,
     STATUSES,
     TaskEntry,
     TaskFunction,
@@ -41,15 +48,18 @@ from bipedlab.sweep._tasks import (
     task_entry,
     task_names,
 )
+from bipedlab.sweep._toy import EmptyParams, ToyParams  # registers the engine's own tasks
 
 __all__ = [
-    "BUILTIN_TASKS",
+    "ENTRY_POINT_GROUP",
     "METRIC_PREFIX",
     "PARAM_PREFIX",
     "STATUSES",
     "GridAxis",
     "GridDesign",
+    "EmptyParams",
     "ListDesign",
+    "Param",
     "RandomAxis",
     "RandomDesign",
     "SweepConfig",
@@ -57,6 +67,7 @@ __all__ = [
     "Task",
     "TaskEntry",
     "TaskFunction",
+    "ToyParams",
     "design_points",
     "expand",
     "get_task",
@@ -70,4 +81,5 @@ __all__ = [
     "task_id",
     "task_names",
     "task_seed",
+    "write_atomic",
 ]

@@ -7,6 +7,7 @@ and gives plain values. The format (``docs/sweeps.md`` has the full reference)::
     task = "toy"               # a registered task name
     seed = 7                   # sweep seed (integer >= 0), default 0
     repeats = 1                # runs of each design point, each with its own seed
+    timeout_s = 3600           # time limit of one task [s]; past it the task is "timeout"
 
     [fixed]                    # parameters passed unchanged to every task
     noise = 0.1
@@ -48,6 +49,11 @@ from bipedlab.sweep._tasks import task_entry, task_names
 
 Scalar = StrictBool | StrictInt | StrictFloat | StrictStr
 Number = StrictInt | StrictFloat
+
+#: Default time limit of one task [s] (one hour).
+DEFAULT_TIMEOUT_S = 3600.0
+#: Longest time limit of one task a sweep file may set [s] (one week).
+MAX_TIMEOUT_S = 7 * 86_400.0
 
 #: The most tasks one sweep file may expand to (a guard against a typo like ``num = 1e9``).
 MAX_TASKS = 2_000_000
@@ -160,6 +166,8 @@ class SweepConfig(_Model):
         task: Registered task name.
         seed: Sweep seed, integer >= 0; each task's seed derives from it and the task id.
         repeats: Runs of each design point (replicates with their own seeds), >= 1.
+        timeout_s: Time limit of one task [s], in (0, 604800], default 3600: a task still
+            running after it is stopped and recorded with status ``"timeout"``.
         description: Free text shown in reports.
         fixed: Parameters passed unchanged to every task.
         design: The grid, random or list design.
@@ -171,6 +179,7 @@ class SweepConfig(_Model):
     task: StrictStr
     seed: StrictInt = Field(default=0, ge=0, lt=2**63)
     repeats: StrictInt = Field(default=1, ge=1, le=100_000)
+    timeout_s: Number = Field(default=DEFAULT_TIMEOUT_S, gt=0, le=MAX_TIMEOUT_S)
     description: StrictStr = ""
     fixed: dict[str, Scalar] = Field(default_factory=dict)
     design: Design
@@ -326,6 +335,9 @@ def _check_names(cfg: SweepConfig) -> None:
             raise ConfigError(
                 src, "fixed", f"task {cfg.task!r} needs parameter {name!r} (in [fixed] or design)"
             )
+    from bipedlab.sweep._design import check_task_params
+
+    check_task_params(cfg)
 
 
 def load_sweep_config(path: str | Path) -> SweepConfig:
@@ -363,6 +375,7 @@ def _valid_name(name: str) -> bool:
 
 
 __all__ = [
+    "DEFAULT_TIMEOUT_S",
     "MAX_TASKS",
     "GridAxis",
     "GridDesign",

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedlab._errors import ConfigError
+from bipedlab._errors import ConfigError, ParameterError
 from bipedlab.sweep._config import (
     MAX_TASKS,
     GridAxis,
@@ -178,3 +178,49 @@ def expand(cfg: SweepConfig) -> list[Task]:
             seen.add(tid)
             tasks.append(Task(tid, params, task_seed(cfg.seed, tid), r))
     return tasks
+
+
+def _point_field(cfg: SweepConfig, name: str, index: int) -> str:
+    if name in cfg.fixed:
+        return f"fixed.{name}"
+    if name in cfg.swept:
+        if isinstance(cfg.design, ListDesign):
+            return f"design.points[{index}].{name}"
+        return f"design.params.{name}"
+    return "design" if cfg.swept else "fixed"
+
+
+def check_task_params(cfg: SweepConfig) -> None:
+    """Check every point of the design (fixed values merged) against the task's declaration.
+
+    Runs before any task: a value of the wrong type or out of its range, in ``[fixed]`` or at any
+    design point, is a :class:`~bipedlab.ConfigError` naming the field.
+
+    Raises:
+        ConfigError: For the first offending value (naming ``fixed.<name>``,
+            ``design.params.<name>`` or ``design.points[i].<name>``).
+    """
+    from bipedlab.sweep._tasks import task_entry
+
+    decl = task_entry(cfg.task).declaration
+    if decl.names is None and decl.cls is None:
+        return  # a task that accepts anything (registered without a declaration)
+    seen: set[tuple[Any, ...]] = set()
+    for i, point in enumerate(design_points(cfg)):
+        params = {**cfg.fixed, **point}
+        key = tuple(sorted((k, type(v).__name__, v) for k, v in point.items()))
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            decl.validate(params)
+        except ParameterError as exc:
+            field = _point_field(cfg, exc.name, i)
+            at = ""
+            if field.startswith("design") and len(point) > 1:
+                at = " (at design point " + ", ".join(f"{k} = {v!r}" for k, v in point.items())
+                at += ")"
+            msg = f"expected {exc.expected}, got {exc.got!r}"
+            if exc.hint:
+                msg += f" ({exc.hint})"
+            raise ConfigError(cfg.source, field, msg + at) from None

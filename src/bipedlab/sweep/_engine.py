@@ -8,13 +8,13 @@ import time
 from pathlib import Path
 from typing import Any
 
-from bipedlab._errors import BackendUnavailableError, ParameterError
+from bipedlab._errors import ParameterError
+from bipedlab.parallel import WireTask, auto_chunk, make_backend, validate_backend_args
 from bipedlab.sweep._config import SweepConfig, load_sweep_config, parse_sweep_config
 from bipedlab.sweep._design import Task, expand
-from bipedlab.sweep._executors import WireTask, auto_chunk, make_backend, validate_backend_args
 from bipedlab.sweep._progress import Progress, SweepSummary
 from bipedlab.sweep._store import FORMAT, ResultStore, fingerprint, part_files, utc_now, versions
-from bipedlab.sweep._tasks import get_task, task_entry
+from bipedlab.sweep._tasks import get_task
 
 _WAIT_S = 0.2
 
@@ -32,15 +32,8 @@ def _as_config(config_or_path: SweepConfig | str | Path | dict[str, Any]) -> Swe
 
 
 def _load_task(name: str) -> Any:
-    try:
-        return get_task(name)
-    except (ImportError, AttributeError) as exc:
-        entry = task_entry(name)
-        raise BackendUnavailableError(
-            f"task {name!r}",
-            f"{entry.module}.{entry.function} cannot be loaded ({exc})",
-            "the package providing it is not installed or not written yet",
-        ) from None
+    """The task's ``(params dict, seed)`` callable (raises BackendUnavailableError if missing)."""
+    return get_task(name)
 
 
 def _error_row(task: Task, message: str) -> dict[str, Any]:

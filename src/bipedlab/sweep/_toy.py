@@ -3,35 +3,67 @@
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from bipedlab._params import check_int, check_range
+from bipedlab.sweep._tasks import register_task
 
-def toy(params: dict[str, Any], seed: int) -> dict[str, Any]:
+#: The longest ``sleep`` of the toy task [s] (one day): a longer one is a typo.
+MAX_SLEEP_S = 86_400.0
+
+
+@dataclass(frozen=True)
+class ToyParams:
+    """Parameters of the ``toy`` task (all optional).
+
+    Attributes:
+        x: First coordinate [-], finite.
+        y: Second coordinate [-], finite.
+        noise: Standard deviation of the Gaussian noise added to the value [-], >= 0.
+        fail_above: Raise ``ValueError`` when ``x > fail_above`` (``None``: never) [-].
+        sleep: Seconds to sleep first [s], in [0, 86400].
+        burn: Iterations of a CPU-bound loop (benchmarks) [-], integer in [0, 10**9].
+    """
+
+    x: float = 0.0
+    y: float = 0.0
+    noise: float = 0.0
+    fail_above: float | None = None
+    sleep: float = 0.0
+    burn: int = 0
+
+    def __post_init__(self) -> None:
+        check_range("x", self.x)
+        check_range("y", self.y)
+        check_range("noise", self.noise, 0.0)
+        if self.fail_above is not None:
+            check_range("fail_above", self.fail_above)
+        check_range("sleep", self.sleep, 0.0, MAX_SLEEP_S, unit="s")
+        check_int("burn", self.burn, 0, 10**9)
+
+
+@register_task(
+    "toy", description="cheap deterministic test task: a quadratic bowl plus seeded noise"
+)
+def toy(p: ToyParams, seed: int) -> dict[str, Any]:
     """A cheap deterministic task: a quadratic bowl with seeded noise.
-
-    Parameters (all optional): ``x``, ``y`` (floats, default 0), ``noise`` (standard deviation of
-    the Gaussian noise added to the value, default 0), ``fail_above`` (raise ``ValueError`` when
-    ``x > fail_above``), ``sleep`` (seconds to sleep first), ``burn`` (number of iterations of a
-    CPU-bound loop, for benchmarks).
 
     Metrics: ``value = (x - 0.3)**2 + (y + 0.1)**2 + noise * N(0, 1)``, ``draw`` (a uniform draw
     from the task's seed, so tests can see which seed a task got) and ``burned`` (the loop result).
-    Status ``"ok"`` when ``value < 1``, else ``"fell"``.
+    Status ``"ok"`` when ``value < 1``, else ``"fell"``. Parameters: :class:`ToyParams`.
     """
-    x = float(params.get("x", 0.0))
-    y = float(params.get("y", 0.0))
-    sleep = float(params.get("sleep", 0.0))
-    if sleep > 0:
-        time.sleep(sleep)
-    fail_above = params.get("fail_above")
-    if fail_above is not None and x > float(fail_above):
-        raise ValueError(f"toy task fails for x={x:g} > fail_above={float(fail_above):g}")
-    burned = _burn(int(params.get("burn", 0)))
+    x, y = p.x, p.y
+    if p.sleep > 0:
+        _sleep(p.sleep)
+    if p.fail_above is not None and x > p.fail_above:
+        raise ValueError(f"toy task fails for x={x:g} > fail_above={p.fail_above:g}")
+    burned = _burn(p.burn)
     rng = np.random.default_rng(seed)
     draw = float(rng.random())
-    value = (x - 0.3) ** 2 + (y + 0.1) ** 2 + float(params.get("noise", 0.0)) * float(rng.normal())
+    value = (x - 0.3) ** 2 + (y + 0.1) ** 2 + p.noise * float(rng.normal())
     return {
         "status": "ok" if value < 1.0 else "fell",
         "metrics": {"value": value, "draw": draw, "burned": burned},
@@ -53,6 +85,28 @@ def _sin(x: float) -> float:
     return x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)))
 
 
-def empty(params: dict[str, Any], seed: int) -> dict[str, Any]:
+def _sleep(seconds: float) -> None:
+    # in slices, so a time limit can interrupt it in any thread (a Dask worker's too)
+    end = time.monotonic() + seconds
+    while (left := end - time.monotonic()) > 0:
+        time.sleep(min(left, 0.05))
+
+
+@dataclass(frozen=True)
+class EmptyParams:
+    """Parameters of the ``empty`` task.
+
+    Attributes:
+        i: A label that makes design points distinct [-], integer >= 0.
+    """
+
+    i: int = 0
+
+    def __post_init__(self) -> None:
+        check_int("i", self.i, 0)
+
+
+@register_task("empty", description="does nothing; measures the engine's overhead per task")
+def empty(p: EmptyParams, seed: int) -> dict[str, Any]:
     """A task that does nothing (status ``"ok"``, no metrics): the engine's overhead per task."""
     return {"status": "ok", "metrics": {}}

@@ -12,14 +12,29 @@
 
 Both are deterministic (the seed is unused: nothing is random). A fall is status ``"fell"`` with
 the walker's status (``fell_forward``, ...) as metric ``outcome`` and its explanation as message.
+
+The tasks reach the sweep engine through the ``bipedlab.sweep_tasks`` entry points of
+``pyproject.toml``; each declares its parameters by the frozen dataclass its first argument is
+annotated with (:class:`PassiveStrideParams`, :class:`PassiveBasinPointParams`), which checks
+them when built, so a sweep file with a bad value is rejected before any task runs. This module
+does not import the sweep engine.
 """
 
 from __future__ import annotations
 
 import functools
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
+from bipedlab._errors import ParameterError, UnknownNameError
+from bipedlab._params import check_int, check_range
+
+#: Most strides one task may walk (as :func:`bipedlab.passive.basin.basin_slice` allows).
+MAX_STRIDES = 10_000
+#: Largest offset of a section coordinate from the gait [rad or rad/s].
+MAX_OFFSET = 10.0
 
 #: Integrator tolerances of basin cells: those of ``bipedlab.passive.basin.basin_slice``.
 BASIN_RTOL, BASIN_ATOL = 1e-8, 1e-10
@@ -36,9 +51,85 @@ def _model_and_gait(model: str, slope: float | None) -> tuple[Any, Any]:
     return m, m.find_gait()
 
 
-def _slope(params: dict[str, Any]) -> float | None:
-    s = params.get("slope")
-    return None if s is None else float(s)
+def _checked_model(model: str, slope: float | None) -> Any:
+    """The model (on ``slope``), its own checks naming ``model`` or ``slope`` if they fail."""
+    from bipedlab.passive import get_model, model_names
+
+    try:
+        m = get_model(model)
+    except UnknownNameError:
+        raise ParameterError("model", f"one of {', '.join(model_names())}", model) from None
+    return m if slope is None else m.with_slope(slope)
+
+
+def _check_name(field: str, name: str | None, names: tuple[str, ...]) -> None:
+    if name is not None and name not in names:
+        raise ParameterError(field, f"a section coordinate of the model ({', '.join(names)})", name)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PassiveStrideParams:
+    """Parameters of the ``passive_stride`` task.
+
+    Attributes:
+        model: A passive model name (:func:`bipedlab.passive.model_names`).
+        slope: Slope [rad], as the model accepts it (``None``: the model's own).
+        strides: Strides to walk from the gait [-], integer in [1, 10000].
+        perturb_index: A section coordinate of the model to perturb (e.g. ``"w1"``), or ``None``.
+        perturb: Offset added to it [rad or rad/s], in [-10, 10].
+    """
+
+    model: str
+    slope: float | None = None
+    strides: int = 10
+    perturb_index: str | None = None
+    perturb: float = 0.0
+
+    def __post_init__(self) -> None:
+        m = _checked_model(self.model, self.slope)
+        check_int("strides", self.strides, 1, MAX_STRIDES)
+        _check_name("perturb_index", self.perturb_index, tuple(m.section_names))
+        check_range("perturb", self.perturb, -MAX_OFFSET, MAX_OFFSET)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PassiveBasinPointParams:
+    """Parameters of the ``passive_basin_point`` task.
+
+    Attributes:
+        model: A passive model name with at least two section coordinates.
+        slope: Slope [rad], as the model accepts it (``None``: the model's own).
+        strides: Most strides to walk [-], integer in [1, 10000].
+        index_a: First section coordinate to offset (``None``: the model's first).
+        delta_a: Its offset from the gait [rad or rad/s], in [-10, 10].
+        index_b: Second section coordinate (``None``: the model's second).
+        delta_b: Its offset [rad or rad/s], in [-10, 10].
+        tol: Max-norm distance to the gait's section state that counts as converged [-], in
+            (0, 1].
+    """
+
+    model: str
+    slope: float | None = None
+    strides: int = 20
+    index_a: str | None = None
+    delta_a: float
+    index_b: str | None = None
+    delta_b: float
+    tol: float = 1e-4
+
+    def __post_init__(self) -> None:
+        m = _checked_model(self.model, self.slope)
+        names = tuple(m.section_names)
+        if len(names) < 2:
+            raise ParameterError(
+                "model", "a model with two or more section coordinates", self.model
+            )
+        check_int("strides", self.strides, 1, MAX_STRIDES)
+        _check_name("index_a", self.index_a, names)
+        _check_name("index_b", self.index_b, names)
+        check_range("delta_a", self.delta_a, -MAX_OFFSET, MAX_OFFSET)
+        check_range("delta_b", self.delta_b, -MAX_OFFSET, MAX_OFFSET)
+        check_range("tol", self.tol, 0.0, 1.0, lo_open=True)
 
 
 def _gait_metrics(gait: Any) -> dict[str, Any]:
@@ -53,12 +144,10 @@ def _gait_metrics(gait: Any) -> dict[str, Any]:
     }
 
 
-def passive_stride(params: dict[str, Any], seed: int) -> dict[str, Any]:
-    """Gait on a slope, then ``strides`` strides from it.
+def passive_stride(p: PassiveStrideParams, seed: int) -> dict[str, Any]:
+    """Passive walker: find the gait on a slope, then walk N strides from it.
 
-    Parameters: ``model`` (name for :func:`bipedlab.passive.get_model`), ``slope`` [rad]
-    (default: the model's), ``strides`` (default 10), ``perturb_index`` (a section coordinate
-    name, e.g. ``"w1"``) and ``perturb`` (offset added to it, default 0).
+    Parameters: :class:`PassiveStrideParams`.
 
     Metrics: ``gait_found``, ``period``, ``step_length``, ``speed``, ``stable``,
     ``max_multiplier`` (largest Floquet multiplier modulus), ``strides_completed``, ``outcome``.
@@ -66,8 +155,8 @@ def passive_stride(params: dict[str, Any], seed: int) -> dict[str, Any]:
     """
     from bipedlab.passive import GaitNotFound
 
-    model, gait = _model_and_gait(str(params["model"]), _slope(params))
-    strides = int(params.get("strides", 10))
+    model, gait = _model_and_gait(p.model, p.slope)
+    strides = p.strides
     if isinstance(gait, GaitNotFound):
         return {
             "status": "fell",
@@ -75,9 +164,8 @@ def passive_stride(params: dict[str, Any], seed: int) -> dict[str, Any]:
             "message": f"no gait found: {gait.reason}",
         }
     section = np.array(gait.section, dtype=float)
-    name = params.get("perturb_index")
-    if name is not None:
-        section[model.section_names.index(str(name))] += float(params.get("perturb", 0.0))
+    if p.perturb_index is not None:
+        section[model.section_names.index(p.perturb_index)] += p.perturb
     res = model.simulate(model.to_state(section), strides=strides)
     metrics = {
         **_gait_metrics(gait),
@@ -92,13 +180,10 @@ def passive_stride(params: dict[str, Any], seed: int) -> dict[str, Any]:
     }
 
 
-def passive_basin_point(params: dict[str, Any], seed: int) -> dict[str, Any]:
-    """One basin cell: does the perturbed gait state converge to the gait within N strides?
+def passive_basin_point(p: PassiveBasinPointParams, seed: int) -> dict[str, Any]:
+    """Passive walker: does a perturbed gait state converge to the gait within N strides?
 
-    Parameters: ``model``, ``slope`` [rad] (default: the model's), ``strides`` (default 20),
-    ``index_a``, ``index_b`` (section coordinate names, default the first two),
-    ``delta_a``, ``delta_b`` (offsets from the gait's values), ``tol`` (max-norm distance to the
-    gait's section state that counts as converged, default 1e-4).
+    One basin cell. Parameters: :class:`PassiveBasinPointParams`.
 
     Metrics: ``converged`` (bool), ``outcome`` (``"converged"``, ``"walking"`` for still walking
     but not within ``tol``, or the failing stride's status), ``strides_completed``,
@@ -107,7 +192,7 @@ def passive_basin_point(params: dict[str, Any], seed: int) -> dict[str, Any]:
     """
     from bipedlab.passive import GaitNotFound
 
-    model, gait = _model_and_gait(str(params["model"]), _slope(params))
+    model, gait = _model_and_gait(p.model, p.slope)
     if isinstance(gait, GaitNotFound):
         return {
             "status": "fell",
@@ -115,17 +200,13 @@ def passive_basin_point(params: dict[str, Any], seed: int) -> dict[str, Any]:
             "message": f"no gait found: {gait.reason}",
         }
     names = model.section_names
-    a = str(params.get("index_a", names[0]))
-    b = str(params.get("index_b", names[1]))
-    for key, name in (("index_a", a), ("index_b", b)):
-        if name not in names:
-            raise ValueError(f"{key}: expected one of {', '.join(names)}, got {name!r}")
-    strides = int(params.get("strides", 20))
-    tol = float(params.get("tol", 1e-4))
+    a = p.index_a if p.index_a is not None else names[0]
+    b = p.index_b if p.index_b is not None else names[1]
+    strides, tol = p.strides, p.tol
     z_star = np.array(gait.section, dtype=float)
     z = z_star.copy()
-    z[names.index(a)] += float(params["delta_a"])
-    z[names.index(b)] += float(params["delta_b"])
+    z[names.index(a)] += p.delta_a
+    z[names.index(b)] += p.delta_b
     done = 0
     for _ in range(strides):
         r = model.stride(model.to_state(z), rtol=BASIN_RTOL, atol=BASIN_ATOL)
