@@ -6,7 +6,7 @@ differ).
 
 * ``local``: a :class:`concurrent.futures.ProcessPoolExecutor` on the ``forkserver`` start method
   (no fork of a driver that has threads). Workers ignore SIGINT (the driver handles Ctrl-C) and
-  exit when the driver dies, even by ``kill -9`` (a watchdog thread sees their parent change).
+  exit when the driver dies, even by ``kill -9`` (:mod:`bipedlab.parallel._lifeline`).
 * ``dask``: a ``distributed.LocalCluster`` the tool starts, bound to 127.0.0.1 only with no
   dashboard, or an existing scheduler given by address (``tcp://host:8786``).
 """
@@ -18,47 +18,12 @@ import logging
 import math
 import multiprocessing as mp
 import os
-import signal
-import threading
-import time
 from collections.abc import Sequence
 from typing import Any
 
 from bipedlab._errors import BackendUnavailableError, ParameterError
+from bipedlab.parallel._lifeline import init_worker, process_token
 from bipedlab.parallel._rows import TaskFunction, WireTask, run_chunk
-
-
-def _process_token(pid: int) -> str | None:
-    """Start time of a live process (Linux ``/proc``), ``""`` where unknown, ``None`` if dead."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return None if fields[0] in ("Z", "X") else fields[19]  # state, starttime
-    except FileNotFoundError:
-        return None
-    except (OSError, IndexError):
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            return None
-        except PermissionError:
-            pass
-        return ""
-
-
-def _watch_driver(driver: int, token: str | None) -> None:
-    # The driver's own pid, not our parent's: under forkserver our parent is the fork server,
-    # which itself waits for us. Exit as soon as the driver is gone (even after kill -9).
-    while True:
-        time.sleep(0.5)
-        if _process_token(driver) != token:
-            os._exit(0)
-
-
-def _init_local_worker(driver: int) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the driver's to handle
-    token = _process_token(driver)
-    threading.Thread(target=_watch_driver, args=(driver, token), daemon=True).start()
 
 
 class LocalBackend:
@@ -79,8 +44,8 @@ class LocalBackend:
         return cf.ProcessPoolExecutor(
             max_workers=self.workers,
             mp_context=self._ctx,
-            initializer=_init_local_worker,
-            initargs=(os.getpid(),),
+            initializer=init_worker,
+            initargs=(os.getpid(), process_token(os.getpid())),
         )
 
     def submit(self, func: TaskFunction, chunk: Sequence[WireTask]) -> cf.Future:
