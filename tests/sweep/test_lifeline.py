@@ -50,14 +50,17 @@ def _processes(marker: str) -> list:
     return found
 
 
-def _kill_driver_at(delay_s: float, tmp_path: Path, *extra: str) -> tuple[int, list[str]]:
+def _kill_driver_at(
+    delay_s: float, tmp_path: Path, *extra: str, cmd: list[str] | None = None
+) -> tuple[int, list[str]]:
     """Start a sweep, SIGKILL its driver after ``delay_s``; (processes seen, survivors)."""
     marker = uuid.uuid4().hex
     sweep = tmp_path / "slow.toml"
     sweep.write_text(SLOW_SWEEP)
     env = dict(os.environ, PYTHONPATH=str(SRC), BIPEDLAB_LIFELINE_TEST=marker)
-    cmd = [sys.executable, "-m", "bipedlab.cli", "sweep", str(sweep), "--no-progress"]
-    cmd += ["--out", str(tmp_path / f"out-{marker}"), "--workers", "2", *extra]
+    if cmd is None:
+        cmd = [sys.executable, "-m", "bipedlab.cli", "sweep", str(sweep), "--no-progress"]
+        cmd += ["--out", str(tmp_path / f"out-{marker}"), "--workers", "2", *extra]
     driver = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         time.sleep(delay_s)
@@ -92,6 +95,30 @@ def test_no_orphan_after_kill9_of_a_local_sweep(delay_s, tmp_path):
 def test_no_orphan_after_kill9_of_a_dask_sweep(tmp_path):
     seen, survivors = _kill_driver_at(2.0, tmp_path, "--executor", "dask")
     assert seen >= 1
+    assert not survivors, survivors
+
+
+STUCK_DRIVER = """
+import sys
+sys.path.insert(0, {tmp!r})
+from bipedlab.sweep import register_task, run_sweep
+from stuck_task import stuck
+register_task("stuck", stuck)
+run_sweep({{"task": "stuck", "design": {{"kind": "list", "points": [{{"i": 0}}, {{"i": 1}}]}}}},
+          out={out!r}, workers=2, progress=False)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="kill -9 test needs Linux /proc")
+def test_no_orphan_when_the_workers_are_stuck_in_compiled_code(tmp_path):
+    """A worker inside one long C call holds the GIL: no Python thread of it can run, so only the
+    kernel's parent-death signals (driver -> fork server -> worker) can end it."""
+    (tmp_path / "stuck_task.py").write_text(
+        "def stuck(params, seed):\n    sum(range(10**14))\n    return {'status': 'ok'}\n"
+    )
+    code = STUCK_DRIVER.format(tmp=str(tmp_path), out=str(tmp_path / "out"))
+    seen, survivors = _kill_driver_at(4.0, tmp_path, cmd=[sys.executable, "-c", code])
+    assert seen >= 4  # driver, resource tracker, fork server, workers
     assert not survivors, survivors
 
 

@@ -69,4 +69,13 @@ def _run(args: argparse.Namespace) -> int:
     if not summary.complete:
         print(f"bipedlab: {summary.remaining} tasks not recorded; rerun to resume", file=sys.stderr)
         return 1
+    failed = summary.failed_recorded
+    if failed:
+        by = summary.by_status
+        print(
+            f"bipedlab: {failed} of {summary.total} tasks failed ({by.get('error', 0)} error, "
+            f"{by.get('timeout', 0)} timeout); their messages are in the results' message column",
+            file=sys.stderr,
+        )
+        return 1
     return 0

@@ -22,8 +22,13 @@ from collections.abc import Sequence
 from typing import Any
 
 from bipedlab._errors import BackendUnavailableError, ParameterError
-from bipedlab.parallel._lifeline import init_worker, process_token
-from bipedlab.parallel._rows import TaskFunction, WireTask, run_chunk
+from bipedlab.parallel._lifeline import (
+    DRIVER_ENV,
+    driver_environment,
+    init_worker,
+    process_token,
+)
+from bipedlab.parallel._rows import TIMEOUT_EXIT, TaskFunction, WireTask, run_chunk
 
 
 class LocalBackend:
@@ -36,8 +41,13 @@ class LocalBackend:
     def __init__(self, workers: int | None = None) -> None:
         self.workers = int(workers or os.cpu_count() or 1)
         ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["bipedlab.parallel", "numpy"])
+        # the fork server, started on the pool's first submit, reads this and dies with us
+        os.environ[DRIVER_ENV] = driver_environment()
+        ctx.set_forkserver_preload(
+            ["bipedlab.parallel._forkserver_preload", "bipedlab.parallel", "numpy"]
+        )
         self._ctx = ctx
+        self._procs: dict[int, Any] = {}  # every worker process of the current pool
         self._pool = self._new_pool()
 
     def _new_pool(self) -> cf.ProcessPoolExecutor:
@@ -48,12 +58,22 @@ class LocalBackend:
             initargs=(os.getpid(), process_token(os.getpid())),
         )
 
-    def submit(self, func: TaskFunction, chunk: Sequence[WireTask]) -> cf.Future:
-        return self._pool.submit(run_chunk, func, list(chunk))
+    def submit(
+        self, func: TaskFunction, chunk: Sequence[WireTask], *, timeout_s: float | None = None
+    ) -> cf.Future:
+        """Run ``chunk`` on a worker; each task stopped after ``timeout_s`` (None: no limit)."""
+        fut = self._pool.submit(run_chunk, func, list(chunk), timeout_s=timeout_s, hard=True)
+        self._procs.update(getattr(self._pool, "_processes", None) or {})
+        return fut
 
     def wait_any(self, handles: Sequence[cf.Future], timeout: float) -> list[cf.Future]:
         done, _ = cf.wait(handles, timeout=timeout, return_when=cf.FIRST_COMPLETED)
+        self._procs.update(getattr(self._pool, "_processes", None) or {})
         return list(done)
+
+    def lost_by_timeout(self) -> bool:
+        """Whether a worker of the broken pool ended itself at a task's hard time limit."""
+        return any(p.exitcode == TIMEOUT_EXIT for p in self._procs.values())
 
     @staticmethod
     def result(handle: cf.Future) -> list[dict[str, Any]]:
@@ -70,6 +90,7 @@ class LocalBackend:
 
     def restart(self) -> None:
         self._terminate()
+        self._procs = {}
         self._pool = self._new_pool()
 
     def _terminate(self) -> None:
@@ -135,8 +156,19 @@ class DaskBackend:
     def all_lost_together(self) -> bool:
         return False
 
-    def submit(self, func: TaskFunction, chunk: Sequence[WireTask]) -> Any:
-        return self.client.submit(run_chunk, func, list(chunk), pure=False)
+    def submit(
+        self, func: TaskFunction, chunk: Sequence[WireTask], *, timeout_s: float | None = None
+    ) -> Any:
+        """Run ``chunk`` on a worker; each task stopped after ``timeout_s`` (None: no limit)."""
+        # the hard limit ends the worker process: only on our own one-thread-per-worker cluster
+        hard = self.cluster is not None
+        return self.client.submit(
+            run_chunk, func, list(chunk), timeout_s=timeout_s, hard=hard, pure=False
+        )
+
+    def lost_by_timeout(self) -> bool:
+        """Whether a lost worker may have been ended at a hard time limit (own cluster only)."""
+        return self.cluster is not None
 
     def wait_any(self, handles: Sequence[Any], timeout: float) -> list[Any]:
         try:

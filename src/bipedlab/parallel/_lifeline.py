@@ -9,11 +9,14 @@ Two mechanisms, both set up in each worker's initialiser:
   The watchdog is on the driver, not on the worker's parent: under ``forkserver`` the parent is
   the fork server, which itself lives until its children are gone.
 * **the parent-death signal** (Linux ``prctl(PR_SET_PDEATHSIG, SIGKILL)``): the kernel kills the
-  worker when its parent (the fork server, or the driver under ``spawn``) dies.
+  worker when its parent (the fork server, or the driver under ``spawn``) dies. The fork server
+  has it too, on the driver (armed by :mod:`bipedlab.parallel._forkserver_preload`, which the
+  fork server imports at its start), so a worker stuck in compiled code holding the GIL (where
+  its watchdog thread cannot run) still dies: driver dies, the kernel kills the fork server,
+  then its workers.
 
-The other children of the driver then go by themselves: the fork server exits when its last
-holder of the "alive" pipe (the driver and each worker) is gone, and the multiprocessing resource
-tracker when the last holder of its pipe is.
+The multiprocessing resource tracker then exits by itself when the last holder of its pipe (the
+driver, the fork server, the workers) is gone.
 """
 
 from __future__ import annotations
@@ -27,6 +30,8 @@ import time
 
 #: How often a worker checks that its driver is alive [s].
 WATCH_INTERVAL_S = 0.2
+#: Environment variable holding ``"<driver pid>:<driver start time>"`` for the fork server.
+DRIVER_ENV = "BIPEDLAB_PARALLEL_DRIVER"
 
 _PR_SET_PDEATHSIG = 1
 
@@ -90,6 +95,23 @@ def watch_driver(driver: int, token: str | None, *, interval: float = WATCH_INTE
     threading.Thread(
         target=_watch, args=(driver, token, interval), name="bipedlab-driver-watch", daemon=True
     ).start()
+
+
+def driver_environment() -> str:
+    """``"<pid>:<start time>"`` of this process, for :data:`DRIVER_ENV`."""
+    return f"{os.getpid()}:{process_token(os.getpid()) or ''}"
+
+
+def arm_from_environment() -> None:
+    """In a child of the driver (the fork server): die with the driver named in :data:`DRIVER_ENV`."""
+    value = os.environ.get(DRIVER_ENV, "")
+    pid, _, token = value.partition(":")
+    if not pid.isdigit():
+        return
+    set_parent_death_signal()
+    now = process_token(int(pid))
+    if now is None or (token and now != token):
+        os._exit(0)  # the driver died before the signal was armed
 
 
 def init_worker(driver: int, token: str | None) -> None:

@@ -9,7 +9,13 @@ from pathlib import Path
 from typing import Any
 
 from bipedlab._errors import ParameterError
-from bipedlab.parallel import WireTask, auto_chunk, make_backend, validate_backend_args
+from bipedlab.parallel import (
+    WireTask,
+    auto_chunk,
+    hard_limit_s,
+    make_backend,
+    validate_backend_args,
+)
 from bipedlab.sweep._config import SweepConfig, load_sweep_config, parse_sweep_config
 from bipedlab.sweep._design import Task, expand
 from bipedlab.sweep._progress import Progress, SweepSummary
@@ -36,12 +42,12 @@ def _load_task(name: str) -> Any:
     return get_task(name)
 
 
-def _error_row(task: Task, message: str) -> dict[str, Any]:
+def _error_row(task: Task, message: str, status: str = "error") -> dict[str, Any]:
     import bipedlab
 
     return {
         "task_id": task.task_id,
-        "status": "error",
+        "status": status,
         "message": message,
         "params": task.params,
         "metrics": {},
@@ -153,7 +159,7 @@ def run_sweep(
         interrupted = False
         summary: SweepSummary | None = None
         try:
-            _drive(backend, func, todo, store, bar)
+            _drive(backend, func, todo, store, bar, float(cfg.timeout_s))
         except KeyboardInterrupt:
             interrupted = True
             raise
@@ -175,7 +181,8 @@ def run_sweep(
                     total=len(tasks),
                     skipped=skipped,
                     done=sum(bar.counts.values()),
-                    failed=bar.counts["error"],
+                    failed=bar.counts["error"] + bar.counts["timeout"],
+                    timed_out=bar.counts["timeout"],
                     by_status=by_status,
                     remaining=len(tasks) - recorded,
                     wall_time_s=time.perf_counter() - t_start,
@@ -190,10 +197,16 @@ def run_sweep(
 
 
 def _drive(
-    backend: Any, func: Any, todo: collections.deque[Task], store: ResultStore, bar: Progress
+    backend: Any,
+    func: Any,
+    todo: collections.deque[Task],
+    store: ResultStore,
+    bar: Progress,
+    timeout_s: float,
 ) -> None:
-    """Keep the workers busy until every task is recorded."""
-    inflight: dict[Any, tuple[list[Task], bool]] = {}  # handle -> (tasks, isolated run)
+    """Keep the workers busy until every task is recorded (each stopped after ``timeout_s``)."""
+    # handle -> (tasks, isolated run, submitted at [monotonic s])
+    inflight: dict[Any, tuple[list[Task], bool, float]] = {}
     suspects: collections.deque[Task] = collections.deque()
     max_inflight = 2 * backend.workers
     wall_sum, wall_n = 0.0, 0
@@ -214,32 +227,48 @@ def _drive(
                 if backend.isolate_suspects and inflight:
                     break
                 chunk = [suspects.popleft()]
-                inflight[backend.submit(func, [_wire(chunk[0])])] = (
+                inflight[backend.submit(func, [_wire(chunk[0])], timeout_s=timeout_s)] = (
                     chunk,
                     backend.isolate_suspects,
+                    time.monotonic(),
                 )
                 if backend.isolate_suspects:
                     break
                 continue
             n = auto_chunk(wall_sum / wall_n if wall_n else None, len(todo), backend.workers)
             chunk = [todo.popleft() for _ in range(min(n, len(todo)))]
-            inflight[backend.submit(func, [_wire(t) for t in chunk])] = (chunk, False)
+            handle = backend.submit(func, [_wire(t) for t in chunk], timeout_s=timeout_s)
+            inflight[handle] = (chunk, False, time.monotonic())
         for handle in backend.wait_any(list(inflight), _WAIT_S):
             if handle not in inflight:
                 continue
-            chunk, isolated = inflight.pop(handle)
+            chunk, isolated, submitted = inflight.pop(handle)
             try:
                 rows = backend.result(handle)
             except Exception as exc:
                 if not backend.is_worker_lost(exc):
                     raise
                 lost = [(chunk, isolated)]
+                # ended at its hard time limit (not crashed): alone, and running at least that long
+                timed_out = (
+                    len(chunk) == 1
+                    and time.monotonic() - submitted >= hard_limit_s(timeout_s)
+                    and backend.lost_by_timeout()
+                )
                 if backend.all_lost_together:  # the pool is broken: everything in flight is lost
-                    lost += list(inflight.values())
+                    lost += [(c, iso) for c, iso, _ in inflight.values()]
                     inflight.clear()
                     backend.restart()
-                for tasks_lost, iso in lost:
+                for k, (tasks_lost, iso) in enumerate(lost):
                     if iso or (not backend.isolate_suspects and len(tasks_lost) == 1):
+                        if timed_out and k == 0:
+                            msg = (
+                                f"timed out after {timeout_s:g} s (its worker was ended at "
+                                f"{hard_limit_s(timeout_s):g} s: the task did not return to "
+                                "Python)"
+                            )
+                            record([_error_row(t, msg, "timeout") for t in tasks_lost])
+                            continue
                         msg = f"worker process died running this task ({type(exc).__name__})"
                         record([_error_row(t, msg) for t in tasks_lost])
                     else:

@@ -9,6 +9,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
+#: The statuses that count as a failed task (an outcome like ``"fell"`` is not a failure).
+FAILED_STATUSES: tuple[str, ...] = ("error", "timeout")
+
 
 @dataclass(frozen=True)
 class SweepSummary:
@@ -23,11 +26,13 @@ class SweepSummary:
         total: Tasks in the sweep.
         skipped: Tasks already recorded before this run (not rerun).
         done: Tasks finished in this run (any status).
-        failed: Tasks of this run recorded with status ``"error"``.
+        failed: Tasks of this run that failed: recorded with status ``"error"`` or
+            ``"timeout"``.
         by_status: Recorded tasks per status over the whole directory (this and earlier runs).
         remaining: Tasks of the sweep not recorded yet (non-zero after an interruption).
         wall_time_s: Wall-clock time of this run [s].
         interrupted: Whether this run was stopped by Ctrl-C.
+        timed_out: Tasks of this run recorded with status ``"timeout"`` (counted in ``failed``).
     """
 
     name: str
@@ -43,11 +48,17 @@ class SweepSummary:
     remaining: int = 0
     wall_time_s: float = 0.0
     interrupted: bool = False
+    timed_out: int = 0
 
     @property
     def complete(self) -> bool:
         """Whether every task of the sweep is recorded."""
         return self.remaining == 0
+
+    @property
+    def failed_recorded(self) -> int:
+        """Recorded tasks of the whole directory that failed (status error or timeout)."""
+        return sum(self.by_status.get(s, 0) for s in FAILED_STATUSES)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly form (written to ``summary.json``)."""
@@ -65,6 +76,8 @@ class SweepSummary:
             "remaining": self.remaining,
             "wall_time_s": round(self.wall_time_s, 3),
             "interrupted": self.interrupted,
+            "timed_out": self.timed_out,
+            "failed_recorded": self.failed_recorded,
             "complete": self.complete,
         }
 
@@ -127,7 +140,11 @@ class Progress:
             n += 1
         if self._bar is not None and n:
             self._bar.set_postfix(
-                {"fell": self.counts["fell"], "failed": self.counts["error"]}, refresh=False
+                {
+                    "fell": self.counts["fell"],
+                    "failed": self.counts["error"] + self.counts["timeout"],
+                },
+                refresh=False,
             )
             self._bar.update(n)
 
