@@ -79,14 +79,15 @@ def test_dask_local_cluster_listens_on_loopback_only():
     backend = DaskBackend(workers=1)
     try:
         addrs = [backend.client.scheduler.address, *backend.client.nthreads()]
-        assert all(a.startswith("tcp://127.0.0.1:") for a in addrs), addrs
+        assert all(a.startswith("tls://127.0.0.1:") for a in addrs), addrs
         me = psutil.Process()
         listening = []
         for proc in [me, *me.children(recursive=True)]:
             for conn in proc.net_connections(kind="inet"):
                 if conn.status == psutil.CONN_LISTEN:
-                    listening.append(conn.laddr.ip)
-        assert listening and all(ip == "127.0.0.1" for ip in listening), listening
+                    listening.append((conn.laddr.ip, conn.laddr.port))
+        assert listening and all(ip == "127.0.0.1" for ip, _ in listening), listening
+        assert all(port not in (8786, 8787) for _, port in listening), listening  # ephemeral
     finally:
         backend.close()
 

@@ -13,6 +13,7 @@ from bipedlab.parallel._backends import (
     auto_chunk,
     make_backend,
     validate_backend_args,
+    validate_scheduler_address,
 )
 from bipedlab.parallel._rows import (
     STATUSES,
@@ -43,4 +44,5 @@ __all__ = [
     "run_task",
     "utc_now",
     "validate_backend_args",
+    "validate_scheduler_address",
 ]

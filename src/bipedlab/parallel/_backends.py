@@ -18,6 +18,7 @@ import logging
 import math
 import multiprocessing as mp
 import os
+import re
 from collections.abc import Sequence
 from typing import Any
 
@@ -109,8 +110,41 @@ class LocalBackend:
             self._pool.shutdown(wait=True)
 
 
+#: How long connecting to an existing Dask scheduler may take [s].
+CONNECT_TIMEOUT_S = 5.0
+
+#: ``[protocol://]host:port`` of a Dask scheduler.
+_ADDRESS = re.compile(
+    r"^(?:(?:tcp|tls|ws|wss|ucx)://)?"
+    r"(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?):([0-9]{1,5})$"
+)
+
+
+def validate_scheduler_address(address: Any) -> str:
+    """Check the form of a scheduler address (``tcp://host:8786``) without connecting.
+
+    Raises:
+        ParameterError: Naming ``scheduler`` and the address, if it is not of that form.
+    """
+    m = _ADDRESS.match(address) if isinstance(address, str) else None
+    if m is None or not 0 < int(m.group(1)) < 65536:
+        raise ParameterError(
+            "scheduler", "an address like tcp://host:8786 (or tls://host:port)", address
+        )
+    return address
+
+
 class DaskBackend:
-    """Dask distributed: a loopback-only ``LocalCluster`` or an existing scheduler."""
+    """Dask distributed: a loopback-only, TLS-secured ``LocalCluster`` or an existing scheduler.
+
+    The local cluster listens on 127.0.0.1 only, on ephemeral ports, over TLS with temporary
+    certificates made for this run (``distributed.Security.temporary()``: a fresh self-signed CA
+    and key, mutual TLS, kept in memory): a client without them, e.g. another local user's, is
+    refused. Its scheduler and workers serve no HTTP routes (no dashboard, no ``/health``,
+    ``/metrics`` or ``/info``; their HTTP servers listen on ephemeral loopback ports and answer
+    404). An existing scheduler is reached with the security of the Dask configuration
+    (``distributed.comm.tls.*``).
+    """
 
     name = "dask"
     #: The scheduler already retries a task whose worker died (``allowed-failures``).
@@ -126,28 +160,41 @@ class DaskBackend:
         self._distributed = distributed
         self.cluster = None
         if scheduler:
+            validate_scheduler_address(scheduler)
             try:
-                self.client = distributed.Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError) as exc:
+                self.client = distributed.Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S:g}s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                reason = " ".join(str(exc).split()) or type(exc).__name__
                 raise BackendUnavailableError(
-                    "dask scheduler",
-                    f"cannot connect to {scheduler}: {exc}",
+                    f"dask scheduler {scheduler}",
+                    f"cannot connect within {CONNECT_TIMEOUT_S:g} s ({reason})",
                     "check the address (tcp://host:8786) or leave --scheduler out to start a "
                     "local cluster",
                 ) from None
         else:
+            import dask
+
             n = int(workers or os.cpu_count() or 1)
-            self.cluster = distributed.LocalCluster(
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",  # loopback only: nothing off this machine can connect
-                scheduler_port=0,
-                dashboard_address=None,
-                worker_dashboard_address=None,
-                silence_logs=logging.ERROR,
-            )
-            self.client = distributed.Client(self.cluster)
+            security = distributed.Security.temporary()
+            no_http = {
+                "distributed.scheduler.http.routes": [],
+                "distributed.worker.http.routes": [],
+            }
+            with dask.config.set(no_http):
+                self.cluster = distributed.LocalCluster(
+                    n_workers=n,
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",  # loopback only: nothing off this machine can connect
+                    protocol="tls://",
+                    security=security,
+                    scheduler_port=0,
+                    dashboard_address="127.0.0.1:0",
+                    scheduler_kwargs={"dashboard": False},
+                    worker_dashboard_address=None,
+                    silence_logs=logging.ERROR,
+                )
+                self.client = distributed.Client(self.cluster, security=security)
         self.workers = max(1, sum(self.client.nthreads().values()))
         if scheduler and workers:
             self.workers = min(self.workers, int(workers))
@@ -212,6 +259,8 @@ def validate_backend_args(executor: str, *, workers: int | None, scheduler: str 
             scheduler,
             hint="use --executor dask",
         )
+    if scheduler is not None:
+        validate_scheduler_address(scheduler)
 
 
 def make_backend(executor: str, *, workers: int | None, scheduler: str | None) -> Any:
