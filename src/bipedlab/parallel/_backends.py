@@ -39,13 +39,14 @@ class LocalBackend:
     #: After a worker dies, rerun the suspect tasks one at a time to find the culprit.
     isolate_suspects = True
 
-    def __init__(self, workers: int | None = None) -> None:
+    def __init__(self, workers: int | None = None, *, preload: Sequence[str] = ()) -> None:
         self.workers = int(workers or os.cpu_count() or 1)
         ctx = mp.get_context("forkserver")
         # the fork server, started on the pool's first submit, reads this and dies with us
         os.environ[DRIVER_ENV] = driver_environment()
+        # modules imported once in the fork server, so each forked worker starts with them
         ctx.set_forkserver_preload(
-            ["bipedlab.parallel._forkserver_preload", "bipedlab.parallel", "numpy"]
+            ["bipedlab.parallel._forkserver_preload", "bipedlab.parallel", "numpy", *preload]
         )
         self._ctx = ctx
         self._procs: dict[int, Any] = {}  # every worker process of the current pool
@@ -263,8 +264,13 @@ def validate_backend_args(executor: str, *, workers: int | None, scheduler: str 
         validate_scheduler_address(scheduler)
 
 
-def make_backend(executor: str, *, workers: int | None, scheduler: str | None) -> Any:
+def make_backend(
+    executor: str, *, workers: int | None, scheduler: str | None, preload: Sequence[str] = ()
+) -> Any:
     """The backend for ``executor`` (``"local"`` or ``"dask"``).
+
+    ``preload``: modules the local pool's fork server imports once (the task's module), so its
+    workers start with them imported.
 
     Raises:
         ParameterError: For an unknown executor, a bad worker count, or a scheduler address given
@@ -283,7 +289,7 @@ def make_backend(executor: str, *, workers: int | None, scheduler: str | None) -
                 scheduler,
                 hint="use --executor dask",
             )
-        return LocalBackend(workers)
+        return LocalBackend(workers, preload=preload)
     if executor == "dask":
         return DaskBackend(workers, scheduler)
     raise ParameterError("executor", "'local' or 'dask'", executor)

@@ -95,6 +95,33 @@ def hard_limit_s(timeout_s: float) -> float:
     return timeout_s + min(60.0, 2.0 + 0.1 * timeout_s)
 
 
+#: (time armed [monotonic s], hard limit [s]) of this process's faulthandler watchdog, or None.
+_ARMED: list[tuple[float, float]] = []
+
+
+def _arm_hard_limit(timeout_s: float) -> None:
+    """Make sure the process ends if the task starting now is still running at its hard limit.
+
+    Re-arming costs a thread start and join (up to ~1 ms), so the watchdog armed for an earlier
+    task of the chunk is kept while its deadline is at least ``timeout_s`` plus half the grace
+    after now: the task is then ended between that and its own hard limit, never before.
+    """
+    hard = hard_limit_s(timeout_s)
+    now = time.monotonic()
+    if _ARMED:
+        at, limit = _ARMED[0]
+        if limit == hard and now - at <= 0.5 * (hard - timeout_s):
+            return
+    faulthandler.dump_traceback_later(hard, repeat=False, file=_devnull(), exit=True)
+    _ARMED[:] = [(now, hard)]
+
+
+def _disarm_hard_limit() -> None:
+    if _ARMED:
+        faulthandler.cancel_dump_traceback_later()
+        _ARMED.clear()
+
+
 @functools.cache
 def _devnull() -> Any:
     return open(os.devnull, "w")  # noqa: SIM115 - kept open for faulthandler's C thread
@@ -136,9 +163,7 @@ class _Deadline:
         else:
             self._start_timer(self.timeout_s, self._raise_in_thread)
         if self.hard:
-            faulthandler.dump_traceback_later(
-                hard_limit_s(self.timeout_s), repeat=False, file=_devnull(), exit=True
-            )
+            _arm_hard_limit(self.timeout_s)
         return self
 
     def _start_timer(self, after: float, fn: Any) -> None:
@@ -167,8 +192,6 @@ class _Deadline:
                 ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self._thread), None)
         for t in self._timers:
             t.cancel()
-        if self.hard:
-            faulthandler.cancel_dump_traceback_later()
         if self._use_alarm:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, self._old_handler)
@@ -226,4 +249,8 @@ def run_chunk(
     hard: bool = False,
 ) -> list[dict[str, Any]]:
     """Run tasks one after another in this process; one result row per task (see run_task)."""
-    return [run_task(func, t, timeout_s=timeout_s, hard=hard) for t in tasks]
+    try:
+        return [run_task(func, t, timeout_s=timeout_s, hard=hard) for t in tasks]
+    finally:
+        if hard:
+            _disarm_hard_limit()  # an idle worker must not be ended

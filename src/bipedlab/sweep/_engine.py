@@ -20,7 +20,7 @@ from bipedlab.sweep._config import SweepConfig, load_sweep_config, parse_sweep_c
 from bipedlab.sweep._design import Task, expand
 from bipedlab.sweep._progress import Progress, SweepSummary
 from bipedlab.sweep._store import FORMAT, ResultStore, fingerprint, part_files, utc_now, versions
-from bipedlab.sweep._tasks import get_task
+from bipedlab.sweep._tasks import get_task, task_entry
 
 _WAIT_S = 0.2
 
@@ -153,7 +153,14 @@ def run_sweep(
         todo = collections.deque(t for t in tasks if t.task_id not in finished)
         skipped = len(tasks) - len(todo)
         backend = (
-            make_backend(executor, workers=workers, scheduler=scheduler) if todo else _Idle(workers)
+            make_backend(
+                executor,
+                workers=workers,
+                scheduler=scheduler,
+                preload=(task_entry(cfg.task).module,),
+            )
+            if todo
+            else _Idle(workers)
         )
         bar = Progress(len(tasks), skipped, desc=cfg.name, enabled=progress)
         interrupted = False
