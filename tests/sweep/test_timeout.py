@@ -25,8 +25,10 @@ def _sweep(sleeps: list[float], timeout_s: float, task: str = "toy") -> dict:
 
 
 def stuck_in_c(params: dict, seed: int) -> dict:
-    """Stays inside one C call (no Python instruction, so no signal handler) for hours."""
-    sum(range(10**14))
+    """For ``i == 1``: stays inside one C call (no Python instruction, so no signal handler and
+    no other Python thread of the process runs) for hours; else returns at once."""
+    if params.get("i") == 1:
+        sum(range(10**14))
     return {"status": "ok"}
 
 
@@ -72,23 +74,27 @@ def test_a_sleeping_task_times_out_and_the_others_finish(executor, tmp_path):
     assert s.timed_out == 1 and s.failed == 1 and s.failed_recorded == 1
 
 
-def test_a_task_stuck_in_compiled_code_is_ended_at_the_hard_limit(tmp_path):
+@pytest.mark.parametrize("executor", ["local", "dask"])
+def test_a_task_stuck_in_compiled_code_is_ended_at_the_hard_limit(executor, tmp_path):
     t0 = time.perf_counter()
     run_sweep(
         {
             "task": "test_stuck_in_c",
             "timeout_s": 0.5,
-            "design": {"kind": "list", "points": [{"i": 0}]},
+            "design": {"kind": "list", "points": [{"i": 0}, {"i": 1}, {"i": 2}]},
         },
         out=tmp_path / "stuck",
-        workers=1,
+        executor=executor,
+        workers=2,
         progress=False,
     )
     wall = time.perf_counter() - t0
-    row = load_results(tmp_path / "stuck").iloc[0]
-    assert row["status"] == "timeout", row["message"]
-    assert row["message"].startswith("timed out after 0.5 s")
-    # ended at the hard limit (2.55 s), twice at most (once with others, once alone), plus start-up
+    df = load_results(tmp_path / "stuck").set_index("param.i")
+    assert df.loc[1, "status"] == "timeout", df.loc[1, "message"]
+    assert df.loc[1, "message"].startswith("timed out after 0.5 s")
+    assert (df.loc[[0, 2], "status"] == "ok").all()  # the others are not blamed
+    # ended at the hard limit (2.55 s), twice at most (once with others, once alone), plus the
+    # start of the pool or cluster and its restart (generous: a shared 2-core machine)
     assert wall < 2 * hard_limit_s(0.5) + 30.0
 
 

@@ -148,7 +148,8 @@ class DaskBackend:
     """
 
     name = "dask"
-    #: The scheduler already retries a task whose worker died (``allowed-failures``).
+    #: Tasks of a lost worker are resubmitted one per chunk (concurrently: a Dask worker's death
+    #: does not break the others).
     isolate_suspects = False
 
     def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
@@ -177,11 +178,14 @@ class DaskBackend:
 
             n = int(workers or os.cpu_count() or 1)
             security = distributed.Security.temporary()
-            no_http = {
-                "distributed.scheduler.http.routes": [],
+            settings = {
+                "distributed.scheduler.http.routes": [],  # no HTTP routes at all
                 "distributed.worker.http.routes": [],
+                # a dead worker fails its tasks at once; the engine reruns them one at a time
+                # (as with the local pool), so a task stuck at its hard limit costs 2 limits, not 8
+                "distributed.scheduler.allowed-failures": 0,
             }
-            with dask.config.set(no_http):
+            with dask.config.set(settings):
                 self.cluster = distributed.LocalCluster(
                     n_workers=n,
                     threads_per_worker=1,

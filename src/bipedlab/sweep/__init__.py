@@ -1,11 +1,15 @@
 """bipedlab.sweep: the one sweep engine of bipedlab.
 
 A sweep file (TOML, never code) names a registered task and a design (grid, random with a seed, or
-a list of points). Each design point becomes a task with a stable id and its own seed; tasks run on
-a local process pool (default, every core) or on Dask distributed (a loopback-only
-``LocalCluster`` or an existing scheduler); each finished task becomes one row of a Parquet results
-store that survives Ctrl-C, killed workers and ``kill -9`` of the driver: rerunning the same
-command skips the finished tasks.
+a list of points). The task's typed parameters are checked for every point before anything runs.
+Each design point becomes a task with a stable id and its own seed, run under the sweep's time
+limit on the executors of :mod:`bipedlab.parallel` (a local process pool, default, every core; or
+Dask distributed: a loopback-only TLS ``LocalCluster`` or an existing scheduler); each finished
+task becomes one row of a Parquet results store that survives Ctrl-C, killed workers and
+``kill -9`` of the driver: rerunning the same command skips the finished tasks.
+
+Tasks come from the packages that own them (the ``bipedlab.sweep_tasks`` entry points, or
+:func:`register_task`); the engine imports none of them by name.
 
 Example::
 
