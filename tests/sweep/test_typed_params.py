@@ -21,7 +21,7 @@ CASES = [
     (_grid("passive_stride", {"model": "compass"}, slope=[0.05, 2.0]), "design.params.slope"),
     (_grid("passive_stride", {"model": 3}, strides=[1]), "fixed.model"),
     (
-        _grid("landing_trial", {"controller": "popc", "ground_errr": 0.003}, steps=[4]),
+        _grid("landing_trial", {"controller": "popc", "ground_errr": 0.003}, n_steps=[4]),
         "fixed.ground_errr",
     ),
     (_grid("passive_stride", {"model": "compass", "strides": 2.5}, slope=[0.05]), "fixed.strides"),
@@ -44,9 +44,28 @@ CASES = [
     (_grid("toy", {"sleep": 1e9}, x=[0.0]), "fixed.sleep"),
     # and a few more of the same kinds
     (_grid("passive_stride", {"model": "no_such_walker"}, strides=[1]), "fixed.model"),
-    (_grid("landing_trial", {"controller": "popc", "steps": 2.5}, noise=[True]), "fixed.steps"),
+    (_grid("landing_trial", {"controller": "popc", "n_steps": 2.5}, noise=[True]), "fixed.n_steps"),
+    (_grid("landing_trial", {"controller": "popc"}, n_steps=[4, -1]), "design.params.n_steps"),
+    (
+        _grid("landing_trial", {"controller": "popc", "min_force_N": True}, n_steps=[4]),
+        "fixed.min_force_N",
+    ),
+    (
+        _grid(
+            "landing_trial",
+            {
+                "controller": "damping_tuned",
+                "tuned_v_mps": -1.0,
+                "tuned_omega_per_s": 1.0,
+                "tuned_sigma_on": 0.5,
+            },
+            n_steps=[4],
+        ),
+        "fixed.tuned_v_mps",
+    ),
+    (_grid("running_trial", {"speed": 0.25, "posture_on": 1}, n_steps=[4]), "fixed.posture_on"),
     (_grid("landing_trial", {"controller": "pd"}, noise=[True]), "fixed.controller"),
-    (_grid("landing_trial", {"controller": "popc", "noise": 1}, steps=[4]), "fixed.noise"),
+    (_grid("landing_trial", {"controller": "popc", "noise": 1}, n_steps=[4]), "fixed.noise"),
     (_grid("running_trial", {"speed": 0.25, "t_flight": -1.0}, noise=[True]), "fixed.t_flight"),
     (_grid("running_trial", {"speed": 5.0}, noise=[True]), "fixed.speed"),
     (
@@ -80,6 +99,7 @@ def test_valid_typed_sweeps_are_accepted():
         _grid("passive_stride", {"model": "compass", "slope": 0}, strides=[1, 5]),  # int slope ok
         _grid("passive_basin_point", BASIN, delta_a=[-0.1, 0, 0.1], tol=[1e-4]),
         _grid("landing_trial", {"controller": "popc", "noise": False}, ground_error_m=[0, 0.003]),
+        _grid("landing_trial", {"controller": "popc", "dz_pc_max_m": 0.01}, n_steps=[2, 4]),
         _grid("running_trial", {"speed": 0.25}, n_steps=[3, 4], friction=[1.0]),
     ):
         parse_sweep_config(sweep)

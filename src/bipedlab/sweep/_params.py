@@ -49,7 +49,8 @@ class Param:
 
     Attributes:
         name: The parameter name (as written in the sweep file).
-        type: ``float``, ``int``, ``bool`` or ``str``.
+        type: ``float``, ``int``, ``bool`` or ``str``; ``object`` for any scalar (the task's own
+            checks judge it).
         lo: Smallest value (``float`` and ``int``), or ``None`` for no bound.
         hi: Largest value, or ``None`` for no bound.
         lo_open: Whether ``lo`` itself is excluded.
@@ -72,8 +73,8 @@ class Param:
     doc: str = ""
 
     def __post_init__(self) -> None:
-        if self.type not in _TYPES:
-            raise ParameterError("type", "one of float, int, bool, str", self.type)
+        if self.type not in _TYPES and self.type is not object:
+            raise ParameterError("type", "one of float, int, bool, str, object", self.type)
         if self.choices is not None and not self.choices:
             raise ParameterError("choices", "a non-empty tuple or None", self.choices)
 
@@ -83,6 +84,8 @@ class Param:
         Raises:
             ParameterError: Naming this parameter, if the value has the wrong type or range.
         """
+        if self.type is object and self.choices is None:
+            return value
         v = check_type(self.name, value, self.type, self.choices)
         if self.type in (int, float):
             from bipedlab._params import check_range
