@@ -6,7 +6,7 @@ differ).
 
 * ``local``: a :class:`concurrent.futures.ProcessPoolExecutor` on the ``forkserver`` start method
   (no fork of a driver that has threads). Workers ignore SIGINT (the driver handles Ctrl-C) and
-  exit when the driver dies, even by ``kill -9`` (a watchdog thread sees their parent change).
+  exit when the driver dies, even by ``kill -9`` (:mod:`bipedlab.parallel._lifeline`).
 * ``dask``: a ``distributed.LocalCluster`` the tool starts, bound to 127.0.0.1 only with no
   dashboard, or an existing scheduler given by address (``tcp://host:8786``).
 """
@@ -18,123 +18,18 @@ import logging
 import math
 import multiprocessing as mp
 import os
-import signal
-import socket
-import threading
-import time
+import re
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
 from bipedlab._errors import BackendUnavailableError, ParameterError
-from bipedlab.sweep._tasks import STATUSES, TaskFunction
-
-#: (task_id, params, seed, replicate) as sent to a worker.
-WireTask = tuple[str, dict[str, Any], int, int]
-
-_MAX_MESSAGE = 500
-
-
-def _one_line(text: str) -> str:
-    text = " ".join(str(text).split())
-    return text if len(text) <= _MAX_MESSAGE else text[: _MAX_MESSAGE - 3] + "..."
-
-
-def _scalar(name: str, value: Any) -> Any:
-    if isinstance(value, np.ndarray) and value.ndim == 0:
-        value = value.item()
-    if isinstance(value, np.generic):
-        value = value.item()
-    if value is None or isinstance(value, bool | int | float | str):
-        if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2**63:
-            return float(value)
-        return value
-    raise TypeError(f"metric {name!r} is not a scalar (got {type(value).__name__})")
-
-
-def _normalize(result: Any) -> tuple[str, dict[str, Any], str]:
-    """(status, metrics, message) of a task's return value; raises TypeError if malformed."""
-    if not isinstance(result, dict):
-        raise TypeError(f"task returned {type(result).__name__}, expected a dict with 'status'")
-    extra = set(result) - {"status", "metrics", "message"}
-    if extra:
-        raise TypeError(f"task returned unknown keys {sorted(extra)}")
-    status = result.get("status")
-    if status not in STATUSES:
-        raise TypeError(f"task returned status {status!r}, expected one of {', '.join(STATUSES)}")
-    metrics = result.get("metrics", {}) or {}
-    if not isinstance(metrics, dict):
-        raise TypeError(f"task returned metrics of type {type(metrics).__name__}, expected a dict")
-    clean = {str(k): _scalar(str(k), v) for k, v in metrics.items()}
-    return status, clean, _one_line(result.get("message", "") or "")
-
-
-def run_task(func: TaskFunction, task: WireTask) -> dict[str, Any]:
-    """Run one task and build its result row; a raising task gives a row with status error."""
-    import bipedlab
-
-    tid, params, seed, replicate = task
-    t0 = time.perf_counter()
-    try:
-        status, metrics, message = _normalize(func(dict(params), seed))
-    except Exception as exc:  # noqa: BLE001 - every task failure is recorded, never raised
-        status, metrics = "error", {}
-        message = _one_line(f"{type(exc).__name__}: {exc}")
-    wall = time.perf_counter() - t0
-    from bipedlab.sweep._store import utc_now
-
-    return {
-        "task_id": tid,
-        "status": status,
-        "message": message,
-        "params": params,
-        "metrics": metrics,
-        "seed": seed,
-        "replicate": replicate,
-        "bipedlab_version": bipedlab.__version__,
-        "wall_time_s": wall,
-        "worker": f"{socket.gethostname()}:{os.getpid()}",
-        "finished_at": utc_now(),
-    }
-
-
-def run_chunk(func: TaskFunction, tasks: Sequence[WireTask]) -> list[dict[str, Any]]:
-    """Run tasks one after another in this process; one result row per task."""
-    return [run_task(func, t) for t in tasks]
-
-
-def _process_token(pid: int) -> str | None:
-    """Start time of a live process (Linux ``/proc``), ``""`` where unknown, ``None`` if dead."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return None if fields[0] in ("Z", "X") else fields[19]  # state, starttime
-    except FileNotFoundError:
-        return None
-    except (OSError, IndexError):
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            return None
-        except PermissionError:
-            pass
-        return ""
-
-
-def _watch_driver(driver: int, token: str | None) -> None:
-    # The driver's own pid, not our parent's: under forkserver our parent is the fork server,
-    # which itself waits for us. Exit as soon as the driver is gone (even after kill -9).
-    while True:
-        time.sleep(0.5)
-        if _process_token(driver) != token:
-            os._exit(0)
-
-
-def _init_local_worker(driver: int) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the driver's to handle
-    token = _process_token(driver)
-    threading.Thread(target=_watch_driver, args=(driver, token), daemon=True).start()
+from bipedlab.parallel._lifeline import (
+    DRIVER_ENV,
+    driver_environment,
+    init_worker,
+    process_token,
+)
+from bipedlab.parallel._rows import TIMEOUT_EXIT, TaskFunction, WireTask, run_chunk
 
 
 class LocalBackend:
@@ -144,27 +39,43 @@ class LocalBackend:
     #: After a worker dies, rerun the suspect tasks one at a time to find the culprit.
     isolate_suspects = True
 
-    def __init__(self, workers: int | None = None) -> None:
+    def __init__(self, workers: int | None = None, *, preload: Sequence[str] = ()) -> None:
         self.workers = int(workers or os.cpu_count() or 1)
         ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["bipedlab.sweep._executors", "numpy"])
+        # the fork server, started on the pool's first submit, reads this and dies with us
+        os.environ[DRIVER_ENV] = driver_environment()
+        # modules imported once in the fork server, so each forked worker starts with them
+        ctx.set_forkserver_preload(
+            ["bipedlab.parallel._forkserver_preload", "bipedlab.parallel", "numpy", *preload]
+        )
         self._ctx = ctx
+        self._procs: dict[int, Any] = {}  # every worker process of the current pool
         self._pool = self._new_pool()
 
     def _new_pool(self) -> cf.ProcessPoolExecutor:
         return cf.ProcessPoolExecutor(
             max_workers=self.workers,
             mp_context=self._ctx,
-            initializer=_init_local_worker,
-            initargs=(os.getpid(),),
+            initializer=init_worker,
+            initargs=(os.getpid(), process_token(os.getpid())),
         )
 
-    def submit(self, func: TaskFunction, chunk: Sequence[WireTask]) -> cf.Future:
-        return self._pool.submit(run_chunk, func, list(chunk))
+    def submit(
+        self, func: TaskFunction, chunk: Sequence[WireTask], *, timeout_s: float | None = None
+    ) -> cf.Future:
+        """Run ``chunk`` on a worker; each task stopped after ``timeout_s`` (None: no limit)."""
+        fut = self._pool.submit(run_chunk, func, list(chunk), timeout_s=timeout_s, hard=True)
+        self._procs.update(getattr(self._pool, "_processes", None) or {})
+        return fut
 
     def wait_any(self, handles: Sequence[cf.Future], timeout: float) -> list[cf.Future]:
         done, _ = cf.wait(handles, timeout=timeout, return_when=cf.FIRST_COMPLETED)
+        self._procs.update(getattr(self._pool, "_processes", None) or {})
         return list(done)
+
+    def lost_by_timeout(self) -> bool:
+        """Whether a worker of the broken pool ended itself at a task's hard time limit."""
+        return any(p.exitcode == TIMEOUT_EXIT for p in self._procs.values())
 
     @staticmethod
     def result(handle: cf.Future) -> list[dict[str, Any]]:
@@ -181,6 +92,7 @@ class LocalBackend:
 
     def restart(self) -> None:
         self._terminate()
+        self._procs = {}
         self._pool = self._new_pool()
 
     def _terminate(self) -> None:
@@ -199,11 +111,45 @@ class LocalBackend:
             self._pool.shutdown(wait=True)
 
 
+#: How long connecting to an existing Dask scheduler may take [s].
+CONNECT_TIMEOUT_S = 5.0
+
+#: ``[protocol://]host:port`` of a Dask scheduler.
+_ADDRESS = re.compile(
+    r"^(?:(?:tcp|tls|ws|wss|ucx)://)?"
+    r"(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?):([0-9]{1,5})$"
+)
+
+
+def validate_scheduler_address(address: Any) -> str:
+    """Check the form of a scheduler address (``tcp://host:8786``) without connecting.
+
+    Raises:
+        ParameterError: Naming ``scheduler`` and the address, if it is not of that form.
+    """
+    m = _ADDRESS.match(address) if isinstance(address, str) else None
+    if m is None or not 0 < int(m.group(1)) < 65536:
+        raise ParameterError(
+            "scheduler", "an address like tcp://host:8786 (or tls://host:port)", address
+        )
+    return address
+
+
 class DaskBackend:
-    """Dask distributed: a loopback-only ``LocalCluster`` or an existing scheduler."""
+    """Dask distributed: a loopback-only, TLS-secured ``LocalCluster`` or an existing scheduler.
+
+    The local cluster listens on 127.0.0.1 only, on ephemeral ports, over TLS with temporary
+    certificates made for this run (``distributed.Security.temporary()``: a fresh self-signed CA
+    and key, mutual TLS, kept in memory): a client without them, e.g. another local user's, is
+    refused. Its scheduler and workers serve no HTTP routes (no dashboard, no ``/health``,
+    ``/metrics`` or ``/info``; their HTTP servers listen on ephemeral loopback ports and answer
+    404). An existing scheduler is reached with the security of the Dask configuration
+    (``distributed.comm.tls.*``).
+    """
 
     name = "dask"
-    #: The scheduler already retries a task whose worker died (``allowed-failures``).
+    #: Tasks of a lost worker are resubmitted one per chunk (concurrently: a Dask worker's death
+    #: does not break the others).
     isolate_suspects = False
 
     def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
@@ -216,28 +162,44 @@ class DaskBackend:
         self._distributed = distributed
         self.cluster = None
         if scheduler:
+            validate_scheduler_address(scheduler)
             try:
-                self.client = distributed.Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError) as exc:
+                self.client = distributed.Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S:g}s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                reason = " ".join(str(exc).split()) or type(exc).__name__
                 raise BackendUnavailableError(
-                    "dask scheduler",
-                    f"cannot connect to {scheduler}: {exc}",
+                    f"dask scheduler {scheduler}",
+                    f"cannot connect within {CONNECT_TIMEOUT_S:g} s ({reason})",
                     "check the address (tcp://host:8786) or leave --scheduler out to start a "
                     "local cluster",
                 ) from None
         else:
+            import dask
+
             n = int(workers or os.cpu_count() or 1)
-            self.cluster = distributed.LocalCluster(
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",  # loopback only: nothing off this machine can connect
-                scheduler_port=0,
-                dashboard_address=None,
-                worker_dashboard_address=None,
-                silence_logs=logging.ERROR,
-            )
-            self.client = distributed.Client(self.cluster)
+            security = distributed.Security.temporary()
+            settings = {
+                "distributed.scheduler.http.routes": [],  # no HTTP routes at all
+                "distributed.worker.http.routes": [],
+                # a dead worker fails its tasks at once; the engine reruns them one at a time
+                # (as with the local pool), so a task stuck at its hard limit costs 2 limits, not 8
+                "distributed.scheduler.allowed-failures": 0,
+            }
+            with dask.config.set(settings):
+                self.cluster = distributed.LocalCluster(
+                    n_workers=n,
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",  # loopback only: nothing off this machine can connect
+                    protocol="tls://",
+                    security=security,
+                    scheduler_port=0,
+                    dashboard_address="127.0.0.1:0",
+                    scheduler_kwargs={"dashboard": False},
+                    worker_dashboard_address=None,
+                    silence_logs=logging.ERROR,
+                )
+                self.client = distributed.Client(self.cluster, security=security)
         self.workers = max(1, sum(self.client.nthreads().values()))
         if scheduler and workers:
             self.workers = min(self.workers, int(workers))
@@ -246,8 +208,19 @@ class DaskBackend:
     def all_lost_together(self) -> bool:
         return False
 
-    def submit(self, func: TaskFunction, chunk: Sequence[WireTask]) -> Any:
-        return self.client.submit(run_chunk, func, list(chunk), pure=False)
+    def submit(
+        self, func: TaskFunction, chunk: Sequence[WireTask], *, timeout_s: float | None = None
+    ) -> Any:
+        """Run ``chunk`` on a worker; each task stopped after ``timeout_s`` (None: no limit)."""
+        # the hard limit ends the worker process: only on our own one-thread-per-worker cluster
+        hard = self.cluster is not None
+        return self.client.submit(
+            run_chunk, func, list(chunk), timeout_s=timeout_s, hard=hard, pure=False
+        )
+
+    def lost_by_timeout(self) -> bool:
+        """Whether a lost worker may have been ended at a hard time limit (own cluster only)."""
+        return self.cluster is not None
 
     def wait_any(self, handles: Sequence[Any], timeout: float) -> list[Any]:
         try:
@@ -291,10 +264,17 @@ def validate_backend_args(executor: str, *, workers: int | None, scheduler: str 
             scheduler,
             hint="use --executor dask",
         )
+    if scheduler is not None:
+        validate_scheduler_address(scheduler)
 
 
-def make_backend(executor: str, *, workers: int | None, scheduler: str | None) -> Any:
+def make_backend(
+    executor: str, *, workers: int | None, scheduler: str | None, preload: Sequence[str] = ()
+) -> Any:
     """The backend for ``executor`` (``"local"`` or ``"dask"``).
+
+    ``preload``: modules the local pool's fork server imports once (the task's module), so its
+    workers start with them imported.
 
     Raises:
         ParameterError: For an unknown executor, a bad worker count, or a scheduler address given
@@ -313,7 +293,7 @@ def make_backend(executor: str, *, workers: int | None, scheduler: str | None) -
                 scheduler,
                 hint="use --executor dask",
             )
-        return LocalBackend(workers)
+        return LocalBackend(workers, preload=preload)
     if executor == "dask":
         return DaskBackend(workers, scheduler)
     raise ParameterError("executor", "'local' or 'dask'", executor)
