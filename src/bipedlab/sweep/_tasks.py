@@ -45,9 +45,8 @@ The engine names no task module itself. Tasks come from the packages that own th
   object it names is a task function; its declaration is the parameter dataclass its first
   parameter is annotated with (so a provider need not import :mod:`bipedlab.sweep` at all), or
   the declaration the module registered with :func:`register_task` when it was imported.
-  When bipedlab runs from a source checkout whose installed metadata is stale (``PYTHONPATH=src``
-  beside an older install), bipedlab's own entries are read from the checkout's
-  ``pyproject.toml``.
+  After adding an entry point to a checkout, reinstall it (``pip install -e .``) so that the
+  metadata lists it.
 * :func:`register_task` (for Python users, and for modules above the engine), also usable as a
   decorator.
 """
@@ -60,7 +59,6 @@ import inspect
 import typing
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, is_dataclass
-from pathlib import Path
 from typing import Any
 
 from bipedlab._errors import BackendUnavailableError, ParameterError, UnknownNameError
@@ -207,32 +205,13 @@ def register_task(
 
 @functools.cache
 def _entry_points() -> dict[str, str]:
-    """Task name -> ``"module:attr"`` from the installed distributions (and bipedlab's checkout)."""
+    """Task name -> ``"module:attr"`` from the installed distributions' entry points."""
     from importlib import metadata
 
     out: dict[str, str] = {}
     for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
         out.setdefault(ep.name, ep.value)
-    out.update(_checkout_entry_points())
     return out
-
-
-def _checkout_entry_points() -> dict[str, str]:
-    """bipedlab's own entries from ``pyproject.toml`` when bipedlab runs from a source checkout."""
-    import tomllib
-
-    import bipedlab
-
-    pyproject = Path(bipedlab.__file__).resolve().parents[2] / "pyproject.toml"
-    try:
-        data = tomllib.loads(pyproject.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError):
-        return {}
-    project = data.get("project", {})
-    if project.get("name") != "bipedlab":
-        return {}
-    group = project.get("entry-points", {}).get(ENTRY_POINT_GROUP, {})
-    return {str(k): str(v) for k, v in group.items()}
 
 
 def task_names() -> tuple[str, ...]:
