@@ -74,19 +74,20 @@ def test_local_pool_and_dask_local_cluster_give_identical_results(tmp_path):
 
 def test_dask_local_cluster_listens_on_loopback_only():
     psutil = pytest.importorskip("psutil")
-    from bipedlab.sweep._executors import DaskBackend
+    from bipedlab.parallel import DaskBackend
 
     backend = DaskBackend(workers=1)
     try:
         addrs = [backend.client.scheduler.address, *backend.client.nthreads()]
-        assert all(a.startswith("tcp://127.0.0.1:") for a in addrs), addrs
+        assert all(a.startswith("tls://127.0.0.1:") for a in addrs), addrs
         me = psutil.Process()
         listening = []
         for proc in [me, *me.children(recursive=True)]:
             for conn in proc.net_connections(kind="inet"):
                 if conn.status == psutil.CONN_LISTEN:
-                    listening.append(conn.laddr.ip)
-        assert listening and all(ip == "127.0.0.1" for ip in listening), listening
+                    listening.append((conn.laddr.ip, conn.laddr.port))
+        assert listening and all(ip == "127.0.0.1" for ip, _ in listening), listening
+        assert all(port not in (8786, 8787) for _, port in listening), listening  # ephemeral
     finally:
         backend.close()
 
@@ -159,8 +160,8 @@ def test_compaction_journal_recovery_neither_loses_nor_doubles(tmp_path):
     """Simulate a crash after the merged file landed but before its sources were deleted."""
     import shutil
 
+    from bipedlab.parallel import run_task
     from bipedlab.sweep import get_task
-    from bipedlab.sweep._executors import run_task
     from bipedlab.sweep._store import ResultStore
 
     out = tmp_path / "o"

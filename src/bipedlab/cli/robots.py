@@ -5,11 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 
+from bipedlab.cli import robots_check
 from bipedlab.cli._args import nonempty_path_str
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``robots`` sub-command (and ``robots characterise``)."""
+    """Add the ``robots`` sub-command (and ``robots characterise``, ``robots check``)."""
     p = sub.add_parser("robots", help="list the robots with mass, height, DOF and sensors")
     p.add_argument("--json", action="store_true", help="print a JSON list")
     p.set_defaults(func=_run)
@@ -33,6 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=_characterise)
+    robots_check.register(acts)
 
 
 def _run(args: argparse.Namespace) -> int:
