@@ -168,26 +168,19 @@ def test_traceback_switch_reraises(monkeypatch):
         main(["passive", "gait", "nosuch"])
 
 
-def test_chunked_simulation_equals_one_call(capsys, monkeypatch):
-    """The CLI simulates in chunks (progress between them); the strides are the same."""
+def test_simulate_equals_the_library_and_records_only_with_out(capsys, tmp_path):
+    """The CLI runs ``PassiveModel.simulate`` with progress; the numbers are the library's."""
     from bipedlab.passive import get_model
 
-    monkeypatch.setattr(cli_passive, "STRIDE_CHUNK", 3)
     code, out, err, _ = run(capsys, "passive", "simulate", "kneed", "--strides", "8", "--json")
     assert code == 0, err
     d = json.loads(out)
     direct = get_model("kneed").simulate(None, strides=8)
     assert d["strides_completed"] == 8 == direct.strides_completed
-    # chunks continue from the last state of the previous chunk: identical arithmetic
-    np.testing.assert_array_equal(d["final_state"]["values"], direct.final_state)
-    # mean over chunks is a sum / count instead of np.mean: equal to rounding (1e-12 relative)
+    np.testing.assert_array_equal(d["final_state"]["values"], direct.final_state)  # same path
+    # total / count instead of np.mean: equal to rounding (1e-12 relative)
     assert d["mean_period"] == pytest.approx(float(np.mean(direct.periods)), rel=1e-12)
-
-
-def test_chunked_simulation_of_a_fall(capsys, monkeypatch, tmp_path):
-    from bipedlab.passive import get_model
-
-    monkeypatch.setattr(cli_passive, "STRIDE_CHUNK", 1)
+    # a fall, with --out: the heel-strike states are recorded (initial state + each heel strike)
     state = "0.2,-0.3048,0.5,0.0"
     code, out, err, _ = run(
         capsys, "passive", "simulate", "compass", "--state", state, "--strides", "5", "--json",
@@ -195,27 +188,27 @@ def test_chunked_simulation_of_a_fall(capsys, monkeypatch, tmp_path):
     )  # fmt: skip
     assert code == 0, err
     d = json.loads(out)
-    direct = get_model("compass").simulate([0.2, -0.3048, 0.5, 0.0], strides=5)
-    assert d["status"] == direct.status.value and d["strides_completed"] < 5
-    assert d["time_of_failure"] == pytest.approx(direct.time_of_failure, rel=1e-12)
+    fall = get_model("compass").simulate([0.2, -0.3048, 0.5, 0.0], strides=5)
+    assert d["status"] == fall.status.value and d["strides_completed"] < 5
+    assert d["time_of_failure"] == fall.time_of_failure
     import pandas as pd
 
     hs = pd.read_csv(tmp_path / "heel_strike_states.csv")
-    assert len(hs) == direct.strides_completed + 1  # the initial state and each heel strike
+    assert len(hs) == fall.strides_completed + 1
 
 
 def test_long_simulation_shows_plain_progress_lines(capsys, monkeypatch):
     # stderr is not a terminal under capsys: plain lines, no carriage returns
+    import re
+
     monkeypatch.setattr(_args, "PROGRESS_DELAY_S", 0.0)
     monkeypatch.setattr(_args, "PROGRESS_EVERY_S", 0.0)
-    monkeypatch.setattr(cli_passive, "STRIDE_CHUNK", 2)
-    code, out, err, _ = run(capsys, "passive", "simulate", "compass", "--strides", "6")
+    code, out, err, _ = run(capsys, "passive", "simulate", "compass", "--strides", "3000")
     assert code == 0
-    assert err.splitlines() == [
-        "strides: 2/6 (33 %), 0 s",
-        "strides: 4/6 (67 %), 0 s",
-        "strides: 6/6 (100 %), 0 s",
-    ]
+    lines = err.splitlines()
+    assert lines and "\r" not in err
+    assert all(re.fullmatch(r"strides: \d+/3000 \(\d+ %\), \d+ s", ln) for ln in lines), lines
+    assert lines[-1].startswith("strides: 3000/3000 (100 %)")
 
 
 def test_progress_timing_when_not_a_terminal():

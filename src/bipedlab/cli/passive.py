@@ -23,10 +23,8 @@ from bipedlab.cli._args import (
 
 #: Most strides ``passive simulate`` accepts: a million strides of the kneed walker take about
 #: 3 minutes on one core (0.17 ms a stride), shown with progress; the heel-strike states are
-#: kept only with ``--out``.
+#: recorded only with ``--out`` (memory stays flat otherwise).
 MAX_STRIDES = 1_000_000
-#: Strides simulated per call of ``PassiveModel.simulate`` (progress is updated between them).
-STRIDE_CHUNK = 2_000
 #: Most strides ``passive animate`` accepts: an animation has at most 600 frames (24 s at 25 fps),
 #: so longer walks would only be subsampled, while their recorded trajectory grows by ~0.1 MB a
 #: stride.
@@ -132,7 +130,7 @@ def _guess(text: str | None, model, name: str = "--guess") -> list[float] | None
 def _state(text: str | None, model, name: str = "--state") -> list[float] | None:
     vals = floats(text, name, count=len(model.state_names))
     if vals is not None:
-        model.check_state(vals, name=name)
+        model.check_physical_state(vals, name=name)
     return vals
 
 
@@ -265,73 +263,37 @@ def _gait_outputs(model, gait, out: Path) -> None:
     _write_json(out / "gait.json", _gait_json(model, gait))
 
 
-def _simulate_chunked(model, state, strides: int, *, keep_states: bool, progress) -> dict:
-    """``model.simulate`` in chunks of :data:`STRIDE_CHUNK` strides, each from the last state.
-
-    Strides are independent given the state at heel strike, so the chunks give the same strides
-    as one call; between chunks ``progress(done, strides)`` is called. The heel-strike states are
-    kept only if ``keep_states`` (memory stays flat otherwise).
-    """
-    done = 0
-    t_total = 0.0
-    sum_period = sum_step = 0.0
-    kept: list[np.ndarray] = []
-    x = state
-    while True:
-        n = min(STRIDE_CHUNK, strides - done)
-        res = model.simulate(x, strides=n)
-        if keep_states:
-            kept.append(res.states if not kept else res.states[1:])
-        k = res.strides_completed
-        sum_period += float(np.sum(res.periods))
-        sum_step += float(np.sum(res.step_lengths))
-        fail_t = None if res.time_of_failure is None else t_total + res.time_of_failure
-        t_total += float(np.sum(res.periods))
-        done += k
-        x = res.final_state
-        progress(done, strides)
-        if done >= strides or k < n or not res.status.ok:
-            break
-    return {
-        "status": res.status,
-        "message": res.message,
-        "strides_completed": done,
-        "final_state": np.asarray(res.final_state, dtype=float),
-        "time_of_failure": fail_t,
-        "mean_period": sum_period / done if done else None,
-        "mean_step_length": sum_step / done if done else None,
-        "states": np.concatenate(kept) if keep_states else None,
-    }
-
-
 def _simulate(args) -> int:
     strides = int_in(args.strides, "--strides", 1, MAX_STRIDES)
     model = _model(args)
     state = _state(args.state, model)
     _out(args)
     with Progress("strides") as progress:
-        res = _simulate_chunked(
-            model, state, strides, keep_states=args.out is not None, progress=progress
+        res = model.simulate(
+            state,
+            strides=strides,
+            record=args.out is not None,
+            progress=lambda done: progress(done, strides),
         )
     out = {
         "model": model.name,
-        "status": res["status"].value,
-        "message": res["message"],
+        "status": res.status.value,
+        "message": res.message,
         "strides_requested": strides,
-        "strides_completed": res["strides_completed"],
+        "strides_completed": res.strides_completed,
         "final_state": {
             "names": list(model.state_names),
-            "values": [float(v) for v in res["final_state"]],
+            "values": [float(v) for v in res.final_state],
         },
-        "time_of_failure": res["time_of_failure"],
+        "time_of_failure": res.time_of_failure,
         "time_unit": model.time_unit,
-        "mean_period": res["mean_period"],
-        "mean_step_length": res["mean_step_length"],
+        "mean_period": res.mean_period,
+        "mean_step_length": res.mean_step_length,
     }
     if args.out:
         import pandas as pd
 
-        pd.DataFrame(res["states"], columns=list(model.state_names)).to_csv(
+        pd.DataFrame(res.states, columns=list(model.state_names)).to_csv(
             args.out / "heel_strike_states.csv", index_label="stride"
         )
         _write_json(args.out / "simulation.json", out)
@@ -345,7 +307,7 @@ def _simulate(args) -> int:
         print(
             "  final state: "
             + ", ".join(
-                f"{n}={v:.6g}" for n, v in zip(model.state_names, res["final_state"], strict=True)
+                f"{n}={v:.6g}" for n, v in zip(model.state_names, res.final_state, strict=True)
             )
         )
     return 0
