@@ -70,6 +70,11 @@ CONT = ["passive", "continue", "simplest", "--param", "slope"]
         (["passive", "basin", "compass", "--x-range", ""], "--x-range"),
         (["passive", "basin", "compass", "--x-range", "1,0"], "--x-range"),
         (["passive", "basin", "compass", "--executor", "dask", "--scheduler", ""], "--scheduler"),
+        # the CLI's basin goes through the engine's backend, which checks the address
+        (
+            ["passive", "basin", "compass", "--executor", "dask", "--scheduler", "not a url"],
+            "scheduler: expected an address",
+        ),
         (["passive", "animate", "compass", "--state", ""], "--state"),
         (["passive", "animate", "compass", "--strides", "10000"], "--strides"),
         (["passive", "simulate", "compass", "--strides", "10000000"], "--strides"),
@@ -140,13 +145,21 @@ def test_join_negative_values():
 
 
 def test_huge_mass_is_one_line(capsys):
-    # m_h = 1e300 (and 1e18) overflowed inside the compiled stride (ZeroDivisionError); either a
-    # parameter range check or the CLI's numerical-failure line must answer, in one line
+    # m_h = 1e300 (and 1e18) overflowed inside the compiled stride (ZeroDivisionError) before
+    # the parameter ranges; now the range check answers, naming the parameter
     for value in ("1e300", "1e18"):
-        code, out, err, _ = run(capsys, "passive", "gait", "compass", "--set", f"m_h={value}")
-        assert code == 2, err
-        lines = [ln for ln in err.splitlines() if ln.strip()]
-        assert len(lines) == 1 and "Traceback" not in err, err
+        argv = ["passive", "gait", "compass", "--set", f"m_h={value}"]
+        assert_one_line_error(*run(capsys, *argv), "m_h: expected")
+
+
+def test_numerical_failure_is_one_line(capsys, monkeypatch):
+    """What the parameter ranges still let through and ends in an ArithmeticError: one line."""
+
+    def overflow(args):
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setattr(cli_passive, "_models", overflow)
+    assert_one_line_error(*run(capsys, "passive", "models"), "numerical failure (ZeroDivisionError")
 
 
 def test_bugs_keep_their_traceback(monkeypatch):
