@@ -208,3 +208,29 @@ def test_ideal_default_is_unchanged_plant():
     assert sim.drive_kinds == ("ideal",) * 6
     assert sim._geared is None and sim.model.nu == 12 and sim.model.ntendon == 0
     assert int(sim.model.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL)
+
+
+@pytest.mark.parametrize("delay_s", [0.0, 0.003])
+def test_compiled_servo_loop_equals_the_python_loop_bit_for_bit(delay_s):
+    """The servo periods run in one numba call with MuJoCo's C ``mj_step`` (speed only): the
+    same operations in the same order as the Python loop (tick, then the period's
+    ``mj_step``), so the state after a kicked, noisy run must be identical to the last bit,
+    also with a reference delay that is not a multiple of the servo period (3 ms)."""
+    from bipedlab.sim import _drives
+
+    if not _drives.HAVE_C_STEP:
+        pytest.skip("libmujoco not reachable from numba")
+    out = []
+    for compiled in (False, True):
+        sim = Simulator(
+            "hrp2lr", SimOptions(noise=True, seed=3, drive="geared", servo_delay_s=delay_s)
+        )
+        sim._geared.compiled = compiled
+        sim.reset(settle_s=0.05)
+        q = sim.robot.standing_joint_angles()
+        rng = np.random.default_rng(0)
+        sim.data.xfrc_applied[sim._base, 2] = -50.0
+        for _ in range(40):
+            sim.step(q + 0.02 * rng.standard_normal(12))
+        out.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.ctrl]))
+    assert np.array_equal(out[0], out[1])

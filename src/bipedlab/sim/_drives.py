@@ -19,6 +19,8 @@ motor hinge, the all-elements variant without delay, sampling or voltage limit).
 
 from __future__ import annotations
 
+import os
+
 import numba as nb
 import numpy as np
 
@@ -27,6 +29,26 @@ from bipedlab.robots import RobotDescription, distal_inertia
 from bipedlab.sim._mj import mujoco
 
 __all__ = ["GearedServo"]
+
+
+def _load_libmujoco() -> bool:
+    """Make MuJoCo's C symbols resolvable by numba-compiled code: the ``libmujoco`` that the
+    Python bindings load (the same library, so the same ``mjModel``/``mjData`` layout).
+    False where it is not found (then the servo loop stays in Python)."""
+    libdir = os.path.dirname(mujoco.__file__)
+    names = sorted(f for f in os.listdir(libdir) if f.startswith("libmujoco.so"))
+    if not names or not hasattr(mujoco.MjModel, "_address"):
+        return False
+    import llvmlite.binding as llvm
+
+    llvm.load_library_permanently(os.path.join(libdir, names[-1]))
+    return True
+
+
+#: MuJoCo's ``void mj_step(const mjModel* m, mjData* d)``, pointers as integers
+#: (``MjModel._address``, ``MjData._address``).
+_mj_step_c = nb.types.ExternalFunction("mj_step", nb.types.void(nb.types.uintp, nb.types.uintp))
+HAVE_C_STEP = _load_libmujoco()
 
 #: Speed below which the motor's Coulomb friction is regularised (linear) [rad/s]: friction is
 #: applied per servo period (``-c tanh(w / W_EPS)``), an explicit force, which is stable for
@@ -58,6 +80,19 @@ def _tick(qpos, qvel, ctrl, qfrc, q_ref, idx, prm, prev, line, head, period):  #
         ctrl[idx[2, i]] = tau
         qfrc[idx[1, i]] = -prm[5, i] * np.tanh(w / W_EPS)
     return (head + 1) % delay if delay > 0 else 0
+
+
+@nb.njit(cache=True)
+def _run(m_adr, d_adr, qpos, qvel, ctrl, qfrc, q_ref, idx, prm, prev, line, head, period,
+         ticks, steps):  # fmt: skip
+    """``ticks`` servo periods: :func:`_tick`, then ``steps`` physics steps of MuJoCo's C
+    ``mj_step`` each, without returning to Python in between (the same operations in the
+    same order as :meth:`GearedServo.tick` + ``mujoco.mj_step(m, d, steps)``)."""
+    for _ in range(ticks):
+        head = _tick(qpos, qvel, ctrl, qfrc, q_ref, idx, prm, prev, line, head, period)
+        for _ in range(steps):
+            _mj_step_c(m_adr, d_adr)
+    return head
 
 
 class GearedServo:
@@ -102,6 +137,8 @@ class GearedServo:
         self._head = 0
         self._idx = np.array([self.qadr, self.vadr, self.act, self.index], dtype=np.int64)
         self._prm = np.array([self.kp, self.kd, self.limit, self.stall, self.w0, self.coulomb])
+        #: run the servo periods through :func:`_run` (False: the Python loop of :meth:`run`)
+        self.compiled = True
 
     def reset(self, data: mujoco.MjData, q: np.ndarray) -> None:
         """Put the motors at the joint angles ``q`` (12) [rad] (gears unloaded), clear the
@@ -133,6 +170,36 @@ class GearedServo:
             self._head,
             self.period,
         )
+
+    def run(
+        self, model: mujoco.MjModel, data: mujoco.MjData, q_ref: np.ndarray, ticks: int
+    ) -> None:
+        """``ticks`` servo periods with the reference ``q_ref``: each :meth:`tick` followed by
+        the period's physics steps (``steps_per_tick`` x ``mj_step``), in one compiled call
+        where MuJoCo's C library is reachable (:data:`HAVE_C_STEP`), else in Python. Both
+        paths do the same operations in the same order (tested bit-identical)."""
+        if HAVE_C_STEP and self.compiled:
+            self._head = _run(
+                model._address,
+                data._address,
+                data.qpos,
+                data.qvel,
+                data.ctrl,
+                data.qfrc_applied,
+                q_ref,
+                self._idx,
+                self._prm,
+                self._prev,
+                self._line,
+                self._head,
+                self.period,
+                ticks,
+                self.steps_per_tick,
+            )
+            return
+        for _ in range(ticks):
+            self.tick(data, q_ref)
+            mujoco.mj_step(model, data, self.steps_per_tick)
 
     def encoder_qadr(self, qadr: np.ndarray) -> np.ndarray:
         """``qadr`` (12 joint qpos addresses) with the geared joints' motor hinges instead:

@@ -324,13 +324,16 @@ class Simulator:
         assert g is not None
         self._pending.append((self._step_count + self._delay_steps, q_ref.copy()))
         k = self._step_count
-        for _ in range(self.substeps // g.steps_per_tick):
+        end = k + self.substeps
+        while k < end:
             while self._pending and self._pending[0][0] <= k:
                 self._ref = self._pending.popleft()[1]
                 self._set_ctrl(self._ref)
-            g.tick(d, self._ref)
-            mujoco.mj_step(m, d, g.steps_per_tick)
-            k += g.steps_per_tick
+            # servo periods until the next reference is due (at a servo sample) or the end
+            due = self._pending[0][0] if self._pending else end
+            ticks = max(1, -(-(min(due, end) - k) // g.steps_per_tick))
+            g.run(m, d, self._ref, ticks)
+            k += ticks * g.steps_per_tick
 
     def step(self, q_ref: np.ndarray) -> Observation:
         """Advance one control period with joint references ``q_ref`` (12,) [rad].
