@@ -10,8 +10,8 @@ of the stabiliser and its per-tick IK), and the ratios. Target (issue 3): the cl
 reported.
 
 Geared drives (issue 10, ``--geared``): (e) the closed loop + log with ``drive="geared"``
-(two-mass drives, the discrete PD servo as a numba callback once per servo period, compliant
-contact), (f) bare ``mj_step`` of the geared model, and (g) the same closed loop with the PD
+(two-mass drives, the discrete PD servo evaluated once per servo period in a numba loop that
+also steps MuJoCo's C ``mj_step``, compliant contact), (f) bare ``mj_step`` of the geared model, and (g) the same closed loop with the PD
 moved into MuJoCo instead: ``position`` actuators on the motor hinges, one ``mj_step`` call per
 control tick (no sampling, no delay, no voltage limit: lower fidelity), to show what the
 callback costs. Target (issue 10): (e) >= 10x real time.
@@ -81,6 +81,7 @@ def _elements_only(sim: Simulator) -> None:
 
     g.tick = tick
     g.steps_per_tick = sim.substeps
+    g.compiled = False  # the Python servo loop, which calls the replaced tick
 
 
 def bench_geared(robot: str, steps: int, repeat: int) -> dict[str, float]:

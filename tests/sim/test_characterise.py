@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bipedlab.cli import main
-from bipedlab.sim.characterise import _bandwidth, _second_order_fit
+from bipedlab.sim.characterise import _bandwidth, _halfcycle_damping_ratio, _second_order_fit
 
 
 @pytest.mark.parametrize(("f", "zeta"), [(15.0, 0.2), (8.0, 0.6), (5.0, 1.5)])
@@ -23,6 +23,35 @@ def test_second_order_fit_recovers_a_known_mode(f, zeta):
     # noise-free samples of an exact second-order system: the fit is exact to rounding
     assert f_fit == pytest.approx(f, rel=1e-6)
     assert z_fit == pytest.approx(zeta, rel=1e-6)
+
+
+@pytest.mark.parametrize("zeta", [0.1, 0.25, 0.5, 0.8])
+def test_halfcycle_decrement_recovers_a_known_damping_ratio(zeta):
+    # exact impulse response of a second-order mode, finely sampled (1 us at 15 Hz: the
+    # sampled extrema are within (w dt)^2 ~ 1e-8 of the true ones)
+    dt = 1e-6
+    t = np.arange(int(0.3 / dt)) * dt
+    wn = 2 * np.pi * 15.0
+    wd = wn * np.sqrt(1 - zeta**2)
+    z = -np.exp(-zeta * wn * t) * np.sin(wd * t)
+    assert _halfcycle_damping_ratio(z) == pytest.approx(zeta, rel=1e-6)
+
+
+def test_a_slow_tail_biases_both_damping_estimates_upward():
+    # a 20 Hz, zeta 0.75 mode plus a slow creep of the same sign (50 ms; as friction leaves
+    # after a kick): the one-mode fit reads a quarter-peak tail as zeta 0.90; a 2 % tail
+    # shrinks the 2.8 % overshoot the half-cycle decrement reads (0.78), a 25 % tail hides it
+    dt = 0.005
+    t = (np.arange(200) + 1) * dt
+    wn, zeta = 2 * np.pi * 20.0, 0.75
+    y = -np.exp(-zeta * wn * t) * np.sin(wn * np.sqrt(1 - zeta**2) * t)
+    tail = y.min() * np.exp(-t / 0.05)
+    assert _second_order_fit(y, dt)[1] == pytest.approx(zeta, rel=1e-6)
+    assert _second_order_fit(y + 0.25 * tail, dt)[1] > 0.85
+    # 5 ms samples straddle the true overshoot peak: 0.1 % off
+    assert _halfcycle_damping_ratio(y) == pytest.approx(zeta, rel=2e-3)
+    assert _halfcycle_damping_ratio(y + 0.02 * tail) > 0.77
+    assert np.isnan(_halfcycle_damping_ratio(y + 0.25 * tail))
 
 
 def test_bandwidth_of_a_first_order_lag_is_its_corner_frequency():

@@ -19,6 +19,7 @@ fixed-base leg, the standing robot): it measures the adapter's plant, not a pape
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -410,6 +411,10 @@ class BodyResponse:
         freq_hz: natural frequency of the vertical mode [Hz] (from a second-order fit).
         damping_ratio: its damping ratio [-] (> 1: overdamped).
         t: time after the kick [s]; z: body height minus its standing height [m].
+        damping_ratio_halfcycle: damping ratio from the first half-cycle decrement
+            (:func:`_halfcycle_damping_ratio`) [-], a cross-check of the fit from the first
+            swing alone; NaN without overshoot. A slow component of the response (friction
+            creep) biases both upwards (tests/sim/test_characterise.py).
     """
 
     impulse_Ns: float
@@ -417,6 +422,7 @@ class BodyResponse:
     damping_ratio: float
     t: np.ndarray
     z: np.ndarray
+    damping_ratio_halfcycle: float = float("nan")
 
 
 def _second_order_fit(z: np.ndarray, dt: float) -> tuple[float, float]:
@@ -435,6 +441,21 @@ def _second_order_fit(z: np.ndarray, dt: float) -> tuple[float, float]:
         wn = np.sqrt(s1 * s2) if s1 * s2 > 0 else float("nan")
         zeta = -(s1 + s2) / (2 * wn)
     return float(wn / (2 * np.pi)), float(zeta)
+
+
+def _halfcycle_damping_ratio(z: np.ndarray) -> float:
+    """Damping ratio from the half-cycle decrement of a free response: the largest excursion
+    ``a`` and the largest excursion of the opposite sign after it, ``b``; for a second-order
+    mode ``|b/a| = exp(-pi zeta / sqrt(1 - zeta^2))``, so ``zeta = d / sqrt(pi^2 + d^2)``
+    with ``d = ln|a/b|``. NaN when the response does not cross back (no overshoot)."""
+    i = int(np.argmax(np.abs(z)))
+    a = z[i]
+    rest = -np.sign(a) * z[i:]
+    b = float(rest.max())
+    if not a or b <= 0:
+        return float("nan")
+    dec = math.log(abs(a) / b)
+    return dec / math.sqrt(math.pi**2 + dec * dec)
 
 
 def body_vertical_response(
@@ -474,7 +495,7 @@ def body_vertical_response(
         z[k] = sim.true_state().base_pos[2] - z0
     t = (np.arange(n) + 1) * sim.control_period
     f, zeta = _second_order_fit(z, sim.control_period)
-    return BodyResponse(float(impulse), f, zeta, t, z)
+    return BodyResponse(float(impulse), f, zeta, t, z, _halfcycle_damping_ratio(z))
 
 
 def leg_stiffness(
@@ -537,6 +558,7 @@ def characterise(robot: str | RobotDescription, *, drive: str = "ideal") -> dict
         "joint_overshoot": {j: round(s.overshoot, 4) for j, s in steps.items()},
         "body_vertical_freq_hz": round(body.freq_hz, 3),
         "body_vertical_damping_ratio": round(body.damping_ratio, 4),
+        "body_vertical_damping_ratio_halfcycle": round(body.damping_ratio_halfcycle, 4),
         "body_kick_Ns": round(body.impulse_Ns, 4),
         "leg_stiffness_N_per_m": round(leg_stiffness(desc, drive=drive), 1),
         "drop_restitution": {key(h): round(r.restitution, 4) for h, r in drops.items()},
