@@ -11,10 +11,17 @@ Servo (:class:`GearedServo`, called once per servo period by the simulator): the
 on the sampled motor angle, the transport delay, the current limit and the voltage (back-EMF)
 limit, and the motor's Coulomb friction (regularised below :data:`W_EPS`, applied for the
 period through ``qfrc_applied``). MuJoCo has no element for a sampled controller, a pure delay or a speed-dependent torque
-limit, so this part is a per-servo-period callback: one vectorised numpy evaluation for all
-geared joints, then ``mj_step`` for the physics steps of one servo period
-(``benchmarks/bench_walk.py`` measures its cost against a MuJoCo ``position`` actuator on the
-motor hinge, the all-elements variant without delay, sampling or voltage limit).
+limit, so this part is a per-servo-period callback: one compiled (numba) evaluation for all
+geared joints, then ``mj_step`` for the physics steps of one servo period. All servo periods of
+a control tick run in one numba call (:func:`_run`) that calls MuJoCo's C ``mj_step`` directly
+(the ``libmujoco`` the Python bindings load, found by symbol), so Python is entered once per
+tick, not once per servo period; the Python loop (:meth:`GearedServo.run` with ``compiled``
+False) does the same operations in the same order and is tested bit-identical.
+(``benchmarks/bench_walk.py`` measures the cost against a MuJoCo ``position`` actuator on the
+motor hinge, the all-elements variant without delay, sampling or voltage limit.) A MuJoCo
+*error* inside the compiled loop (not a warning; e.g. its arena exhausted) does not become a
+Python exception there (untested: expect the process to abort); run with ``compiled`` False
+to debug one.
 """
 
 from __future__ import annotations
@@ -41,7 +48,10 @@ def _load_libmujoco() -> bool:
         return False
     import llvmlite.binding as llvm
 
-    llvm.load_library_permanently(os.path.join(libdir, names[-1]))
+    try:
+        llvm.load_library_permanently(os.path.join(libdir, names[-1]))
+    except RuntimeError:
+        return False
     return True
 
 
