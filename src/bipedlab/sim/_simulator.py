@@ -324,16 +324,19 @@ class Simulator:
         assert g is not None
         self._pending.append((self._step_count + self._delay_steps, q_ref.copy()))
         k = self._step_count
-        end = k + self.substeps
-        while k < end:
+        spt = g.steps_per_tick
+        left = self.substeps // spt  # servo periods in this control period
+        while left > 0:
             while self._pending and self._pending[0][0] <= k:
                 self._ref = self._pending.popleft()[1]
                 self._set_ctrl(self._ref)
-            # servo periods until the next reference is due (at a servo sample) or the end
-            due = self._pending[0][0] if self._pending else end
-            ticks = max(1, -(-(min(due, end) - k) // g.steps_per_tick))
+            # run the servo periods up to the one whose sample finds the next reference due
+            ticks = left
+            if self._pending:
+                ticks = min(left, max(1, -(-(self._pending[0][0] - k) // spt)))
             g.run(m, d, self._ref, ticks)
-            k += ticks * g.steps_per_tick
+            k += ticks * spt
+            left -= ticks
 
     def step(self, q_ref: np.ndarray) -> Observation:
         """Advance one control period with joint references ``q_ref`` (12,) [rad].
