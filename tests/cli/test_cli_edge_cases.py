@@ -84,6 +84,8 @@ CONT = ["passive", "continue", "simplest", "--param", "slope"]
         (["passive", "gait", "compass", "--out", ""], "--out"),
         (["walk", "--robot", "hansaram7", "--out", ""], "--out"),
         (["robots", "characterise", "hansaram7", "--out", ""], "--out"),
+        (["sweep", "examples/toy_grid.toml", "--out", ""], "--out"),
+        (["passive", "basin", "compass", "--n", "4", "--workers", "100000"], "workers"),
     ],
 )
 def test_bad_argument_is_one_line_before_any_work(capsys, argv, needle):

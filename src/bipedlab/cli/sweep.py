@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from bipedlab.cli._args import nonempty_path_str
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``sweep`` sub-command."""
@@ -37,7 +39,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="worker processes (default: all cores)",
     )
     p.add_argument(
-        "--out", metavar="DIR", default=None, help="results directory (default: results/<name>)"
+        "--out",
+        metavar="DIR",
+        type=nonempty_path_str,
+        default=None,
+        help="results directory (default: results/<name>)",
     )
     p.add_argument(
         "--no-progress", action="store_true", help="no progress bar or summary on stderr"

@@ -249,12 +249,18 @@ class DaskBackend:
                 self.cluster.close(timeout=10)
 
 
+#: The most worker processes one run starts (a local pool, or a local Dask cluster): far above
+#: any one machine's cores, low enough that a typo (``--workers 100000``) is an error, not a fork
+#: storm.
+MAX_WORKERS = 512
+
+
 def validate_backend_args(executor: str, *, workers: int | None, scheduler: str | None) -> None:
     """Check the executor arguments without starting anything (raises ParameterError)."""
     if workers is not None and (
-        isinstance(workers, bool) or int(workers) != workers or workers < 1
+        isinstance(workers, bool) or int(workers) != workers or not 1 <= workers <= MAX_WORKERS
     ):
-        raise ParameterError("workers", "an integer >= 1", workers)
+        raise ParameterError("workers", f"an integer in [1, {MAX_WORKERS}]", workers)
     if executor not in ("local", "dask"):
         raise ParameterError("executor", "'local' or 'dask'", executor)
     if executor == "local" and scheduler:
@@ -281,22 +287,9 @@ def make_backend(
             with the local executor.
     """
     validate_backend_args(executor, workers=workers, scheduler=scheduler)
-    if workers is not None and (
-        isinstance(workers, bool) or int(workers) != workers or workers < 1
-    ):
-        raise ParameterError("workers", "an integer >= 1", workers)
     if executor == "local":
-        if scheduler:
-            raise ParameterError(
-                "scheduler",
-                "no scheduler address with --executor local",
-                scheduler,
-                hint="use --executor dask",
-            )
         return LocalBackend(workers, preload=preload)
-    if executor == "dask":
-        return DaskBackend(workers, scheduler)
-    raise ParameterError("executor", "'local' or 'dask'", executor)
+    return DaskBackend(workers, scheduler)
 
 
 def auto_chunk(mean_task_s: float | None, remaining: int, workers: int) -> int:
