@@ -38,7 +38,7 @@ from bipedlab._params import check_int, check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.walking import WalkingStabilizer, WalkingStabilizerParams
 from bipedlab.controllers._types import JointCommand, Observation
-from bipedlab.kinematics import LEG_ORDER, leg_ik, rot_x, rot_y, rpy_to_matrix
+from bipedlab.kinematics import LEG_ORDER, ChainIK, leg_ik, rot_x, rot_y, rpy_to_matrix
 from bipedlab.patterns import WalkingPattern
 from bipedlab.robots import RobotDescription, com_in_body, pattern_com_height
 
@@ -113,7 +113,8 @@ class WalkingControllerParams:
     ) -> WalkingControllerParams:
         """Gains derived from ``robot`` by :meth:`WalkingStabilizerParams.design`
         (docs/robots.md): stiffnesses from :func:`robot_stiffness`, the rocking mode damped to
-        zeta = 0.3, foot-torque time constant 50 ms, recovery 0.2 s, DCM rate = omega.
+        zeta = 0.3, foot-torque time constant 50 ms, recovery 0.2 s (or half the largest the
+        static check of the design allows, if that is less), DCM rate = omega.
 
         Args:
             robot: The robot.
@@ -122,6 +123,11 @@ class WalkingControllerParams:
         if com_height is None:
             com_height = pattern_com_height(robot)
         ankle, rock = robot_stiffness(robot)
+        # foot-rotation return time: 0.2 s, or half the largest that keeps the compliant ankle's
+        # static stiffness above m g z_c for a robot with soft ankle servos (the built-in robots
+        # allow 1.6 s and more, so they keep 0.2 s)
+        t_torque = 0.05
+        t_max = ankle * t_torque / (robot.mass * GRAVITY * com_height)
         d = WalkingStabilizerParams.design(
             com_height=com_height,
             mass=robot.mass,
@@ -129,6 +135,8 @@ class WalkingControllerParams:
             ankle_stiffness=ankle,
             rocking_stiffness=rock,
             sole_length=robot.sole.length,
+            t_torque=t_torque,
+            t_recover=min(0.2, 0.5 * t_max),
         )
         return cls(stabilizer=d, min_force=0.04 * robot.mass * GRAVITY)
 
@@ -179,6 +187,12 @@ class WalkingController:
         self.stabilizer = WalkingStabilizer(
             self.stabilizer_params, cop_limit=cop_lim, min_force=prm.min_force
         )
+        # a robot with exact leg chains (a user robot) uses the numerical IK, warm started
+        chains = getattr(robot, "leg_chains", None)
+        self._nik: list[ChainIK] | None = None
+        if chains:
+            q0 = robot.standing_joint_angles()
+            self._nik = [ChainIK(c, q_init=q0[6 * j : 6 * j + 6]) for j, c in enumerate(chains)]
         self._prepare()
         self.reset()
 
@@ -216,6 +230,16 @@ class WalkingController:
     def _ik_all(self, body: FloatArray, *, clamp: bool = False) -> FloatArray:
         geom = self.robot.leg
         q = np.empty((self.n, 12))
+        if self._nik is not None:
+            # numerical IK along the pattern, each sample warm started from the previous one
+            for ik in self._nik:
+                ik.reset()
+            for i in range(self.n):
+                Rb = self.body_R[i]
+                for j, ik in enumerate(self._nik):
+                    r = ik.solve(Rb.T @ (self.foot_p[i, j] - body[i]), Rb.T @ self.foot_R[i, j])
+                    q[i, 6 * j : 6 * j + 6] = r.q
+            return q
         for i in range(self.n):
             Rb = self.body_R[i]
             for j, side in enumerate(LEG_ORDER):
@@ -235,6 +259,9 @@ class WalkingController:
         self.stabilizer.reset()
         self.shift = np.zeros(2)
         self.foot_rot = np.zeros((2, 2))  # per foot: roll, pitch correction [rad]
+        if self._nik is not None and hasattr(self, "q_ff"):
+            for j, ik in enumerate(self._nik):
+                ik.reset(self.q_ff[0, 6 * j : 6 * j + 6])
 
     @property
     def initial_base_xy(self) -> tuple[float, float]:
@@ -305,6 +332,11 @@ class WalkingController:
                 r = self.foot_rot[j]
                 if r[0] != 0.0 or r[1] != 0.0:
                     Rf = Rf @ rot_x(r[0]) @ rot_y(r[1])
+                if self._nik is not None:
+                    q[6 * j : 6 * j + 6] = (
+                        self._nik[j].solve(RbT @ (self.foot_p[i, j] - body), RbT @ Rf).q
+                    )
+                    continue
                 q[6 * j : 6 * j + 6] = leg_ik(
                     geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True, check=False
                 )

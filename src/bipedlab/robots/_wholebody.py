@@ -49,6 +49,9 @@ def com_in_body(robot: RobotDescription, q: np.ndarray) -> np.ndarray:
     Returns:
         (3,) or (N, 3) CoM positions in the body frame.
     """
+    chain_com = getattr(robot, "chain_com", None)
+    if chain_com is not None:  # a user robot (UserRobotDescription): its chain mass model
+        return chain_com(q)  # type: ignore[no-any-return]
     q = np.asarray(q, dtype=float)
     single = q.ndim == 1
     q2 = q[None, :] if single else q

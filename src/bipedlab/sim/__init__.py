@@ -16,6 +16,7 @@ from bipedlab.sim._types import JointCommand, Observation, RunStatus, TrueState
 _LAZY = {
     "SimOptions": "bipedlab.sim._simulator",
     "Simulator": "bipedlab.sim._simulator",
+    "UserSimulator": "bipedlab.sim._user_sim",
     "RunResult": "bipedlab.sim._loop",
     "run_closed_loop": "bipedlab.sim._loop",
     "RunLog": "bipedlab.sim._log",

@@ -153,6 +153,12 @@ class Simulator:
             from bipedlab.sim._drives import GearedServo
 
             self._geared = GearedServo(self.model, desc, self.drive_kinds)
+        self._finish_init()
+
+    def _finish_init(self) -> None:
+        """The part of the construction shared with :class:`~bipedlab.sim.UserSimulator`:
+        periods, name look-ups, noise generator, foot filter, servo delay, reset."""
+        desc = self.robot
         self.control_period = desc.control_period
         self.substeps = desc.substeps
         self.dt = desc.physics_timestep
@@ -271,22 +277,7 @@ class Simulator:
         q = self.robot.standing_joint_angles() if q is None else np.asarray(q, float)
         if q.shape != (12,) or not np.all(np.isfinite(q)):
             raise ParameterError("q", "12 finite joint angles [rad]", q)
-        mujoco.mj_resetData(m, d)
-        d.qpos[self._qadr] = q
-        d.qpos[0:2] = base_xy
-        d.qpos[2] = 1.0
-        d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
-        mujoco.mj_kinematics(m, d)
-        # lowest sole-box vertex -> z = 0
-        lowest = np.inf
-        for g in self._sole_geom:
-            half = m.geom_size[g]
-            R = d.geom_xmat[g].reshape(3, 3)
-            for sx in (-1, 1):
-                for sy in (-1, 1):
-                    v = d.geom_xpos[g] + R @ (half * np.array([sx, sy, -1.0]))
-                    lowest = min(lowest, v[2])
-        d.qpos[2] -= lowest
+        self._place(q, base_xy)
         self._set_ctrl(q)
         self._ref = q.copy()
         if self._geared is not None:
@@ -309,6 +300,27 @@ class Simulator:
             self._set_ctrl(q)
         self._update_momentum()
         return self.observe()
+
+    def _place(self, q: np.ndarray, base_xy: tuple[float, float]) -> None:
+        """Reset the MuJoCo data to joint angles ``q``, body upright at ``base_xy``, the
+        lowest sole-box vertex on the floor."""
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        d.qpos[self._qadr] = q
+        d.qpos[0:2] = base_xy
+        d.qpos[2] = 1.0
+        d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+        mujoco.mj_kinematics(m, d)
+        # lowest sole-box vertex -> z = 0
+        lowest = np.inf
+        for g in self._sole_geom:
+            half = m.geom_size[g]
+            R = d.geom_xmat[g].reshape(3, 3)
+            for sx in (-1, 1):
+                for sy in (-1, 1):
+                    v = d.geom_xpos[g] + R @ (half * np.array([sx, sy, -1.0]))
+                    lowest = min(lowest, v[2])
+        d.qpos[2] -= lowest
 
     def _set_ctrl(self, q: np.ndarray) -> None:
         if self._act is None:
@@ -505,11 +517,16 @@ class Simulator:
         fl = self._floor
         fvert *= (g0 == fl) | (g1 == fl)
         other = g0 + g1 - fl  # the non-floor geom of a floor contact
-        s0, s1 = self._sole_geom
-        fz = np.array([fvert[other == s0].sum(), fvert[other == s1].sum()])
+        fz = self._per_foot(fvert, other)
         tot = fvert.sum()
         cop = (fvert @ con.pos[:, :2]) / tot if tot > 0 else np.full(2, np.nan)
         return fz, cop
+
+    def _per_foot(self, fvert: np.ndarray, other: np.ndarray) -> np.ndarray:
+        """Sum of the vertical contact forces ``fvert`` whose non-floor geom ``other`` is a
+        sole geom of each foot (2,) [N]."""
+        s0, s1 = self._sole_geom
+        return np.array([fvert[other == s0].sum(), fvert[other == s1].sum()])
 
     def _contact_forces_reference(self) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`contact_forces` through ``mj_contactForce`` one contact at a time (the

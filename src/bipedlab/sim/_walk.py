@@ -197,7 +197,7 @@ def zmp_statistics(
 
 
 def walk(
-    robot: str | RobotDescription,
+    robot: str | Path | RobotDescription,
     *,
     steps: int = 20,
     pattern: str = "preview",
@@ -213,7 +213,8 @@ def walk(
     """Walk ``steps`` steps on flat ground in closed loop.
 
     Args:
-        robot: robot name or description.
+        robot: robot name or description, or a robot file (``.toml`` path, or a loaded
+            :class:`~bipedlab.robots._user_robot.UserRobot`; docs/robot_files.md).
         steps: number of steps, >= 1.
         pattern: ``"lipm"`` (Kajita 2001) or ``"preview"`` (Kajita 2003).
         out_dir: where to write ``log.parquet``, plots and (with ``video``) ``walk.mp4``;
@@ -230,13 +231,18 @@ def walk(
     Returns:
         :class:`WalkResult` (a fall is ``fell=True``, not an exception).
     """
-    desc = get_robot(robot)
+    from bipedlab.sim._user_sim import UserSimulator, is_robot_file
+
+    user = is_robot_file(robot)
+    desc = None if user else get_robot(robot)  # type: ignore[arg-type]
     check_int("steps", steps, 1, 1000)
     if pattern not in GENERATORS:
         raise UnknownNameError("pattern", pattern, list(GENERATORS))
     if log_format not in ("parquet", "csv"):
         raise ParameterError("log_format", "'parquet' or 'csv'", log_format)
-    sim = Simulator(desc, options)
+    # a robot file (.toml) or a loaded UserRobot: its MJCF through UserSimulator
+    sim = UserSimulator(robot, options) if user else Simulator(desc, options)  # type: ignore[arg-type]
+    desc = sim.robot
     dplan, dswing = gait_for(desc, steps)
     plan = plan or dplan
     swing = swing or dswing

@@ -1,0 +1,120 @@
+"""The controllers' view of a user robot (a robot file + MJCF): a :class:`RobotDescription`.
+
+Pure numpy (no MuJoCo): the simulator's adapter (:class:`bipedlab.sim.UserSimulator`) fills it in
+from the compiled model, so that the walking pattern, the gain design and the controller read a
+user robot through the same fields as a built-in one (``docs/robot_files.md``, "What the
+controllers see"):
+
+* ``leg``: a :class:`~bipedlab.kinematics.LegGeometry` approximation (hip at the hip-pitch axis'
+  point, thigh, shank and ankle-to-sole of the loader) used only to scale the pattern and the
+  gains; the inverse kinematics uses the exact :attr:`leg_chains`.
+* ``sole``: the bounding rectangle of the sole geoms; ``servo``: the MJCF actuators' gains.
+* mass model: per leg, the mass and CoM of what each chain body carries (in that body's frame),
+  plus the rest of the robot as one rigid mass in the base frame (arms held at their standing
+  angle), so :meth:`chain_com` is the whole-body CoM for any leg angles.
+* standing pose and height from the robot file; ``body_links``/``leg_links`` are placeholders
+  (one link each holding the mass) and are not used for a user robot.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bipedlab._errors import ParameterError
+from bipedlab.kinematics import LegChain
+from bipedlab.kinematics._chain import axis_rotation
+from bipedlab.robots._description import RobotDescription
+
+__all__ = ["UserRobotDescription"]
+
+
+@dataclass(frozen=True)
+class UserRobotDescription(RobotDescription):
+    """A user robot seen as a :class:`RobotDescription` (module docstring).
+
+    Attributes (beyond :class:`RobotDescription`'s):
+        leg_chains: left and right :class:`~bipedlab.kinematics.LegChain` (base frame to the
+            sole frame), the exact legs the inverse kinematics uses.
+        q_standing: the 12 leg joint angles of the standing pose (bipedlab's convention) [rad].
+        base_standing_height: base origin above the sole plane standing [m], > 0.
+        total_mass: total mass [kg], > 0.
+        total_height: sole plane to the highest geom, zero pose [m], > 0.
+        body_mass: mass of everything not moved by the leg joints [kg], >= 0.
+        body_com: its CoM in the base frame [m], (3,).
+        link_mass: mass carried by each leg chain body, (2, 6) [kg].
+        link_com: its CoM in that body's frame, (2, 6, 3) [m].
+    """
+
+    leg_chains: tuple[LegChain, ...] = ()
+    q_standing: tuple[float, ...] = ()
+    base_standing_height: float = 0.0
+    total_mass: float = 0.0
+    total_height: float = 0.0
+    body_mass: float = 0.0
+    body_com: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    link_mass: tuple[tuple[float, ...], ...] = ()
+    link_com: tuple[tuple[tuple[float, float, float], ...], ...] = ()
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if len(self.leg_chains) != 2 or not all(isinstance(c, LegChain) for c in self.leg_chains):
+            raise ParameterError("leg_chains", "two LegChain (left, right)", self.leg_chains)
+        if len(self.q_standing) != 12:
+            raise ParameterError("q_standing", "12 joint angles [rad]", self.q_standing)
+        for name in ("base_standing_height", "total_mass", "total_height"):
+            if not getattr(self, name) > 0:
+                raise ParameterError(name, "> 0", getattr(self, name))
+        if np.shape(self.link_mass) != (2, 6) or np.shape(self.link_com) != (2, 6, 3):
+            raise ParameterError("link_mass/link_com", "shapes (2, 6) and (2, 6, 3)", None)
+
+    @property
+    def mass(self) -> float:  # type: ignore[override]
+        """Total mass [kg] (from the MJCF)."""
+        return self.total_mass
+
+    @property
+    def leg_mass(self) -> float:  # type: ignore[override]
+        """Mass moved by one leg's joints [kg] (the mean of the two legs)."""
+        return float(np.mean(np.sum(self.link_mass, axis=1)))
+
+    @property
+    def height(self) -> float:  # type: ignore[override]
+        """Sole plane to the highest geom, zero pose [m]."""
+        return self.total_height
+
+    def standing_joint_angles(self, knee: float | None = None) -> np.ndarray:
+        """The standing pose of the robot file (12,) [rad]; ``knee`` must be ``None`` (a user
+        robot's standing pose is the file's)."""
+        if knee is not None:
+            raise ParameterError("knee", "None for a user robot (the file's standing pose)", knee)
+        return np.array(self.q_standing, dtype=float)
+
+    def standing_height(self, knee: float | None = None) -> float:
+        """Base origin above the sole plane in the standing pose [m]."""
+        if knee is not None:
+            raise ParameterError("knee", "None for a user robot (the file's standing pose)", knee)
+        return self.base_standing_height
+
+    def chain_com(self, q: np.ndarray) -> np.ndarray:
+        """Whole-body CoM in the base frame [m] for leg angles ``q`` (12,) or (N, 12) [rad]."""
+        q = np.asarray(q, dtype=float)
+        single = q.ndim == 1
+        q2 = q[None, :] if single else q
+        acc = np.tile(self.body_mass * np.asarray(self.body_com), (q2.shape[0], 1))
+        lm = np.asarray(self.link_mass)
+        lc = np.asarray(self.link_com)
+        for k, ch in enumerate(self.leg_chains):
+            for n in range(q2.shape[0]):
+                p = np.zeros(3)
+                R = np.eye(3)
+                for i, jt in enumerate(ch.joints):
+                    Rb = R @ ch.rot[i]
+                    pb = p + R @ ch.pos[i]
+                    a = pb + Rb @ ch.anchor[i]
+                    R = Rb @ axis_rotation(np.asarray(jt.axis), jt.sign * q2[n, 6 * k + i])
+                    p = a - R @ ch.anchor[i]
+                    acc[n] += lm[k, i] * (p + R @ lc[k, i])
+        com = acc / self.total_mass
+        return com[0] if single else com

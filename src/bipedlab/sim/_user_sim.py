@@ -1,0 +1,359 @@
+"""A user robot (robot file + its unchanged MJCF) in the MuJoCo adapter.
+
+:class:`UserSimulator` is a :class:`~bipedlab.sim.Simulator` whose model is the user's MJCF with
+bipedlab's sites and sensors added (``MjSpec``), and whose names are looked up through the robot
+file's joint map; the stepping, the sensor read-out and the ground truth are the
+:class:`Simulator`'s own code. What differs (``docs/robot_files.md``, "Simulating"):
+
+* joints: bipedlab's angle ``q`` is the model's ``sign * q``; references go to the joint's
+  actuator as ``ctrl = gear * sign * q``; encoders read ``sign * qpos``. Joints the file does not
+  name (arms, head) get their standing angle as ``ctrl`` every tick. The MJCF's own gains,
+  force limits and physics step are kept; the contact parameters are the MJCF's.
+* sensors added: a site at each sole point (the sole-frame origin, oriented as the sole frame)
+  carrying a force/torque sensor (so the reading is the wrench at the sole point in the sole
+  frame), and an IMU site (accelerometer, gyro) on the base at the file's ``imu_pos``. The F/T
+  sensor measures through the ankle-roll joint, i.e. it also carries the foot's weight; that
+  weight (static, at the foot's CoM) is subtracted, so an unloaded foot reads ~0 (its inertial
+  forces in swing are not). Foot sensors are F/T (``ft6``) for every user robot.
+* reset: the file's standing pose (legs and held joints), base upright, lowest sole-box vertex on
+  the floor.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from bipedlab._constants import GRAVITY as _G
+from bipedlab._errors import ParameterError
+from bipedlab.kinematics import LEG_ORDER, LegGeometry
+from bipedlab.robots import FootSensorKind, Link, SensorNoise, ServoParams, SoleGeometry
+from bipedlab.robots._user_robot import UserRobot, load_user_robot
+from bipedlab.robots._user_view import UserRobotDescription
+from bipedlab.sim._mj import mujoco
+from bipedlab.sim._simulator import SimOptions, Simulator
+from bipedlab.sim._types import Observation
+
+__all__ = ["UserSimulator", "describe_user_robot", "is_robot_file"]
+
+#: Prefix of the names bipedlab adds to a user's model.
+_P = "bipedlab_"
+
+
+def is_robot_file(robot: object) -> bool:
+    """Whether ``robot`` names a robot file (a ``.toml`` path) or is a loaded :class:`UserRobot`."""
+    if isinstance(robot, UserRobot):
+        return True
+    return isinstance(robot, str | Path) and str(robot).endswith(".toml")
+
+
+def _spec(user: UserRobot) -> mujoco.MjSpec:
+    spec = mujoco.MjSpec.from_file(str(user.mjcf_path))
+    for lg in user.legs:
+        foot = spec.body(lg.foot_body)
+        site = f"{_P}{lg.side}_sole"
+        foot.add_site(name=site, pos=list(lg.sole_pos), quat=list(lg.sole_quat), size=[0.005] * 3)
+        for kind, typ in (
+            ("force", mujoco.mjtSensor.mjSENS_FORCE),
+            ("torque", mujoco.mjtSensor.mjSENS_TORQUE),
+        ):
+            spec.add_sensor(
+                name=f"{_P}{lg.side}_ft_{kind}",
+                type=typ,
+                objtype=mujoco.mjtObj.mjOBJ_SITE,
+                objname=site,
+            )
+    imu = user.sensors.get("imu", (0.0, 0.0, 0.0))
+    spec.body(user.base).add_site(name=f"{_P}imu", pos=list(imu), size=[0.005] * 3)
+    for kind, typ in (
+        ("accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
+        ("gyro", mujoco.mjtSensor.mjSENS_GYRO),
+    ):
+        spec.add_sensor(
+            name=f"{_P}imu_{kind}", type=typ, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{_P}imu"
+        )
+    return spec
+
+
+def _place_user(user: UserRobot, m: mujoco.MjModel, d: mujoco.MjData) -> None:
+    """Standing pose of the file in ``d`` (joints only; base at the origin, upright)."""
+    mujoco.mj_resetData(m, d)
+    for name, v in user.standing_qpos.items():
+        j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+        d.qpos[m.jnt_qposadr[j]] = v
+    base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, user.base)
+    a = m.jnt_qposadr[m.body_jntadr[base]]
+    d.qpos[a : a + 3] = 0.0
+    d.qpos[a + 3 : a + 7] = (1.0, 0.0, 0.0, 0.0)
+    mujoco.mj_kinematics(m, d)
+
+
+def describe_user_robot(
+    user: UserRobot, model: mujoco.MjModel, *, control_period: float = 0.005
+) -> UserRobotDescription:
+    """The controllers' :class:`~bipedlab.robots.UserRobotDescription` of ``user`` (see
+    :mod:`bipedlab.robots._user_view` for what each field approximates).
+
+    Args:
+        user: The loaded robot.
+        model: Its compiled model (with or without bipedlab's sites).
+        control_period: Controller period [s] (default 5 ms); a multiple of the MJCF's step.
+    """
+    m = model
+    d = mujoco.MjData(m)
+    _place_user(user, m, d)
+    base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, user.base)
+    Rb, pb = d.xmat[base].reshape(3, 3), d.xpos[base]
+    # group every body of the base's subtree by the leg body that carries it
+    owner: dict[int, tuple[int, int]] = {}
+    for k, lg in enumerate(user.legs):
+        for i, jt in enumerate(lg.joints):
+            j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, jt.joint)
+            owner[int(m.jnt_bodyid[j])] = (k, i)
+    link_mass = np.zeros((2, 6))
+    link_mom = np.zeros((2, 6, 3))
+    body_mass = 0.0
+    body_mom = np.zeros(3)
+    for b in range(1, m.nbody):
+        r = b
+        while r not in owner and r != base and r != 0:
+            r = int(m.body_parentid[r])
+        if r == 0:
+            continue  # not in the robot
+        mb = float(m.body_mass[b])
+        if r == base:
+            body_mass += mb
+            body_mom += mb * (Rb.T @ (d.xipos[b] - pb))
+        else:
+            k, i = owner[r]
+            Rr = d.xmat[r].reshape(3, 3)
+            link_mass[k, i] += mb
+            link_mom[k, i] += mb * (Rr.T @ (d.xipos[b] - d.xpos[r]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        link_com = np.where(link_mass[..., None] > 0, link_mom / link_mass[..., None], 0.0)
+    body_com = body_mom / body_mass if body_mass > 0 else np.zeros(3)
+    q12 = np.array(
+        [lg_j.sign * user.standing_qpos[lg_j.joint] for lg in user.legs for lg_j in lg.joints]
+    )
+    L, R = user.legs
+    leg = LegGeometry(
+        hip_offset_y=0.5 * (L.hip[1] - R.hip[1]),
+        hip_offset_z=0.5 * (L.hip[2] + R.hip[2]),
+        thigh=0.5 * (L.thigh + R.thigh),
+        shank=0.5 * (L.shank + R.shank),
+        ankle_to_sole=0.5 * (L.ankle_to_sole + R.ankle_to_sole),
+    )
+    s = L.sole
+    sole = SoleGeometry(
+        length=s.length,
+        width=s.width,
+        thickness=min(s.thickness, leg.ankle_to_sole),
+        x_offset=s.x_offset,
+        y_offset=s.y_offset,
+    )
+
+    def six(f) -> tuple[float, ...]:  # noqa: ANN001
+        return tuple(float(f(jt)) for jt in L.joints)
+
+    pi = math.pi
+    servo = ServoParams(
+        kp=six(lambda j: max(j.kp, 1e-9)),
+        kd=six(lambda j: j.kv),
+        torque_limit=six(
+            lambda j: (
+                min(abs(j.torque_limit[0]), abs(j.torque_limit[1]))
+                if math.isfinite(j.torque_limit[1])
+                else 1e6
+            )
+        ),
+        armature=(0.0,) * 6,
+        damping=(0.0,) * 6,
+        q_min=six(lambda j: max(-pi, j.lo)),
+        q_max=six(lambda j: min(pi, j.hi)),
+    )
+    dt = float(m.opt.timestep)
+    n = max(1, round(control_period / dt))
+    placeholder = Link("user_base", mass=user.mass, size=(0.1, 0.1, 0.1))
+    legs = tuple(Link(f"user_leg{i}", mass=1e-9, size=(0.01, 0.01, 0.01)) for i in range(6))
+    return UserRobotDescription(
+        name=user.name,
+        title=f"user robot {user.name} ({user.path})",
+        leg=leg,
+        body_links=(placeholder,),
+        leg_links=legs,
+        sole=sole,
+        foot_sensor=FootSensorKind.FT6,
+        servo=servo,
+        noise=SensorNoise(),
+        control_period=n * dt,
+        physics_timestep=dt,
+        friction=1.0,
+        nominal_knee=max(0.0, float(q12[3])),
+        source=str(user.path),
+        leg_chains=(L.chain, R.chain),
+        q_standing=tuple(float(v) for v in q12),
+        base_standing_height=user.standing_height,
+        total_mass=user.mass,
+        total_height=user.height,
+        body_mass=body_mass,
+        body_com=tuple(float(v) for v in body_com),  # type: ignore[arg-type]
+        link_mass=tuple(tuple(float(v) for v in row) for row in link_mass),
+        link_com=tuple(tuple(tuple(float(v) for v in c) for c in row) for row in link_com),  # type: ignore[misc]
+    )
+
+
+class UserSimulator(Simulator):
+    """A user robot on the MJCF's floor in MuJoCo (module docstring).
+
+    Args:
+        robot: a robot file path or a loaded :class:`~bipedlab.robots._user_robot.UserRobot`.
+        options: :class:`SimOptions`; only the ``ideal`` drive (the MJCF's actuators) is
+            supported, and ``physics_timestep``/``friction``/``contact`` must be left ``None``
+            (the MJCF's own apply).
+
+    Attributes:
+        user: the :class:`UserRobot`.
+        robot: its :class:`~bipedlab.robots.UserRobotDescription` (what controllers read).
+    """
+
+    def __init__(self, robot: str | Path | UserRobot, options: SimOptions | None = None) -> None:
+        self.options = o = options or SimOptions()
+        if o.drive != "ideal":
+            raise ParameterError(
+                "drive", "'ideal' for a user robot (its MJCF's actuators)", o.drive
+            )
+        for name in ("physics_timestep", "friction", "contact"):
+            if getattr(o, name) is not None:
+                raise ParameterError(
+                    name, "None for a user robot (the MJCF's own)", getattr(o, name)
+                )
+        user = robot if isinstance(robot, UserRobot) else load_user_robot(robot)
+        self.user = user
+        self.xml = None
+        self.model = _spec(user).compile()
+        self.data = mujoco.MjData(self.model)
+        desc = describe_user_robot(user, self.model, control_period=o.control_period or 0.005)
+        self.robot = desc
+        self.drive_kinds = ("ideal",) * 6
+        self._geared = None
+        self._finish_init()
+
+    def _lookup(self) -> None:
+        m, u = self.model, self.user
+
+        def oid(kind: mujoco.mjtObj, name: str) -> int:
+            i = mujoco.mj_name2id(m, kind, name)
+            if i < 0:
+                raise ParameterError("name", f"a {kind.name} of the model", name)
+            return int(i)
+
+        J = mujoco.mjtObj.mjOBJ_JOINT
+        A = mujoco.mjtObj.mjOBJ_ACTUATOR
+        joints = [jt for lg in u.legs for jt in lg.joints]
+        jid = [oid(J, jt.joint) for jt in joints]
+        self._qadr = np.array([m.jnt_qposadr[j] for j in jid])
+        self._vadr = np.array([m.jnt_dofadr[j] for j in jid])
+        self._sign = np.array([float(jt.sign) for jt in joints])
+        self._act = np.array([oid(A, jt.actuator) for jt in joints], dtype=int)
+        self._ideal_idx = np.arange(12)
+        self._gear = m.actuator_gear[self._act, 0].copy()
+        self._held_act = np.array([oid(A, a) for _, a in u.held_joints], dtype=int)
+        self._held_ctrl = np.array(
+            [u.standing_qpos[j] * m.actuator_gear[oid(A, a), 0] for j, a in u.held_joints]
+        )
+        self._enc_qadr, self._enc_vadr = self._qadr, self._vadr
+        self._base = oid(mujoco.mjtObj.mjOBJ_BODY, u.base)
+        self._free_adr = int(m.jnt_qposadr[m.body_jntadr[self._base]])
+        self._sole_site = np.array(
+            [oid(mujoco.mjtObj.mjOBJ_SITE, f"{_P}{s}_sole") for s in LEG_ORDER]
+        )
+        self._ft_site = self._sole_site
+        self._foot_body = np.array(
+            [oid(mujoco.mjtObj.mjOBJ_BODY, u.leg(s).foot_body) for s in LEG_ORDER]
+        )
+        G = mujoco.mjtObj.mjOBJ_GEOM
+        self._sole_geoms = [np.array([oid(G, g) for g in u.leg(s).sole_geoms]) for s in LEG_ORDER]
+        self._sole_geom = np.concatenate(self._sole_geoms)  # all sole boxes (reset's placing)
+        planes = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE]
+        if not planes:
+            raise ParameterError("mjcf", "a floor (a plane geom in the world)", "none")
+        self._floor = int(planes[0])
+        self._pyramidal = int(m.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL)
+        # the foot's weight, carried by the F/T sensor (subtracted in observe)
+        self._foot_mass = m.body_subtreemass[self._foot_body].copy()
+
+        def sens(name: str) -> np.ndarray:
+            i = oid(mujoco.mjtObj.mjOBJ_SENSOR, name)
+            a = m.sensor_adr[i]
+            return np.arange(a, a + m.sensor_dim[i])
+
+        self._s_acc = sens(f"{_P}imu_accel")
+        self._s_gyro = sens(f"{_P}imu_gyro")
+        self.kind = FootSensorKind.FT6
+        self._s_foot = np.concatenate(
+            [sens(f"{_P}{s}_ft_{q}") for s in LEG_ORDER for q in ("force", "torque")]
+        )
+        nz = self.robot.noise
+        foot_std = np.tile(np.r_[np.full(3, nz.force), np.full(3, nz.torque)], 2)
+        self._ft_d = 0.0  # the sensor sits at the sole point
+        self._std = np.r_[
+            foot_std, np.full(3, nz.accel), np.full(3, nz.gyro), np.full(12, nz.encoder)
+        ]
+
+    @property
+    def _xmat_foot(self) -> np.ndarray:
+        # the foot frame of the observation is the sole frame
+        return self.data.site_xmat[self._sole_site]
+
+    def _place(self, q: np.ndarray, base_xy: tuple[float, float]) -> None:
+        m, d = self.model, self.data
+        _place_user(self.user, m, d)
+        d.qpos[self._qadr] = self._sign * q
+        a = self._free_adr
+        d.qpos[a : a + 2] = base_xy
+        d.qpos[a + 2] = 1.0
+        mujoco.mj_kinematics(m, d)
+        lowest = np.inf
+        for g in self._sole_geom:
+            half = m.geom_size[g]
+            R = d.geom_xmat[g].reshape(3, 3)
+            for sx in (-1, 1):
+                for sy in (-1, 1):
+                    v = d.geom_xpos[g] + R @ (half * np.array([sx, sy, -1.0]))
+                    lowest = min(lowest, v[2])
+        d.qpos[a + 2] -= lowest
+
+    def _set_ctrl(self, q: np.ndarray) -> None:
+        d = self.data
+        d.ctrl[self._act] = self._gear * self._sign * q
+        if self._held_act.size:
+            d.ctrl[self._held_act] = self._held_ctrl
+
+    def _per_foot(self, fvert: np.ndarray, other: np.ndarray) -> np.ndarray:
+        return np.array([fvert[np.isin(other, g)].sum() for g in self._sole_geoms])
+
+    def observe(self) -> Observation:
+        """The current sensor readings, as :meth:`Simulator.observe`, with bipedlab's joint signs
+        and the foot's weight taken out of the F/T reading."""
+        obs = super().observe()
+        d = self.data
+        Rs = d.site_xmat[self._sole_site].reshape(2, 3, 3)
+        # the foot's weight in the sole frame, and its moment about the sole point
+        w = np.einsum("kji,j->ki", Rs, np.array([0.0, 0.0, -_G])) * self._foot_mass[:, None]
+        c = d.subtree_com[self._foot_body] - d.site_xpos[self._sole_site]
+        c = np.einsum("kji,kj->ki", Rs, c)
+        mw = np.cross(c, w)
+        force = obs.foot_force - w
+        torque = obs.foot_torque - mw
+        return dataclasses.replace(
+            obs,
+            q=self._sign * obs.q,
+            dq=self._sign * obs.dq,
+            foot_force=force,
+            foot_torque=torque,
+            ft_force=force.copy(),
+            ft_torque=torque.copy(),
+        )

@@ -1,0 +1,66 @@
+"""A user robot (robot file + MJCF) in the simulator: the test robot tests/robots/byo."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from bipedlab._constants import GRAVITY
+from bipedlab.robots import com_in_body
+from bipedlab.sim import SimOptions
+from bipedlab.sim._user_sim import UserSimulator
+
+BYO = Path(__file__).parents[1] / "robots" / "byo" / "robot.toml"
+
+
+@pytest.fixture(scope="module")
+def sim() -> UserSimulator:
+    return UserSimulator(BYO, SimOptions(noise=False))
+
+
+def test_reset_reads_the_standing_pose(sim: UserSimulator) -> None:
+    obs = sim.reset()
+    q = sim.robot.standing_joint_angles()
+    # encoders read bipedlab's angles (signs applied): exactly the pose set at reset
+    np.testing.assert_allclose(obs.q, q, atol=1e-12)
+    ts = sim.true_state()
+    # lowest sole vertex on the floor, soles level (the standing pose keeps the feet flat)
+    assert abs(ts.foot_pos[:, 2]).max() < 1e-9
+    np.testing.assert_allclose(ts.foot_rot, np.broadcast_to(np.eye(3), (2, 3, 3)), atol=1e-9)
+
+
+def test_chain_mass_model_is_mujocos_com(sim: UserSimulator) -> None:
+    """The controllers' CoM model (chain mass model, no MuJoCo) equals MuJoCo's subtree CoM."""
+    rng = np.random.default_rng(3)
+    m, d = sim.model, sim.data
+    for k in range(3):
+        q = sim.robot.standing_joint_angles() + (0 if k == 0 else rng.uniform(-0.3, 0.3, 12))
+        sim.reset(q)
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        b = sim._base
+        R = d.xmat[b].reshape(3, 3)
+        c_mj = R.T @ (d.subtree_com[b] - d.xpos[b])
+        # same rigid-body sums in another order: rounding only
+        np.testing.assert_allclose(com_in_body(sim.robot, q), c_mj, atol=1e-12)
+
+
+def test_stands_two_seconds(sim: UserSimulator) -> None:
+    q = sim.robot.standing_joint_angles()
+    sim.reset()
+    for _ in range(int(round(2.0 / sim.control_period))):
+        obs = sim.step(q)
+    ts = sim.true_state()
+    assert not sim.fell()
+    tilt = math.acos(ts.base_rot[2, 2])
+    # the standing pose holds the trunk within 0.1 rad (measured 0.027 rad: servo sag)
+    assert tilt < 0.1
+    # at rest the F/T sensors (foot weight taken out) carry the whole weight: 1 % covers the
+    # residual motion after 2 s
+    w = sim.robot.mass * GRAVITY
+    assert abs(obs.foot_force[:, 2].sum() - w) < 0.01 * w
+    np.testing.assert_allclose(obs.foot_force[:, 2], ts.foot_fz, rtol=0.01)
