@@ -38,8 +38,16 @@ from bipedlab._params import check_int, check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.walking import WalkingStabilizer, WalkingStabilizerParams
 from bipedlab.controllers._types import JointCommand, Observation
-from bipedlab.kinematics import LEG_ORDER, ChainIK, leg_ik, rot_x, rot_y, rpy_to_matrix
-from bipedlab.patterns import WalkingPattern
+from bipedlab.kinematics import (
+    LEG_ORDER,
+    ChainIK,
+    chain_jacobian,
+    leg_ik,
+    rot_x,
+    rot_y,
+    rpy_to_matrix,
+)
+from bipedlab.patterns import WalkingPattern, force_share
 from bipedlab.robots import RobotDescription, com_in_body, pattern_com_height
 
 __all__ = ["WalkingController", "WalkingControllerParams", "robot_stiffness"]
@@ -193,6 +201,7 @@ class WalkingController:
         if chains:
             q0 = robot.standing_joint_angles()
             self._nik = [ChainIK(c, q_init=q0[6 * j : 6 * j + 6]) for j, c in enumerate(chains)]
+            self._kp = np.asarray(robot.servo.kp, float)
         self._prepare()
         self.reset()
 
@@ -210,6 +219,8 @@ class WalkingController:
         self.zmp_ref = np.asarray(pat.zmp_ref, float)
         self._com_ref = np.asarray(pat.com, float)
         self._phase = np.stack([np.asarray(pat.phase[s], float) for s in ("left", "right")], axis=1)
+        if self._nik is not None:
+            self._planned_wrench()
         if self.params.com_iterations > 0:
             # start from the CoM offset of the standing posture, then iterate
             c0 = com_in_body(robot, robot.standing_joint_angles())
@@ -223,9 +234,47 @@ class WalkingController:
             body += pat.com - com
             q = self._ik_all(body, clamp=it < self.params.com_iterations - 1)
         self.body_p: FloatArray = body
+        self._q_ik0 = q[0].copy()
+        if self._nik is not None:  # servo references under the planned load (_compliant)
+            q = q.copy()
+            for i in range(self.n):
+                for j in range(2):
+                    q[i, 6 * j : 6 * j + 6] = self._compliant(i, j, q[i, 6 * j : 6 * j + 6])
         self.q_ff: FloatArray = q
         # per-foot constant pieces of the measured-ZMP computation
         self._foot_R_T = np.transpose(self.foot_R, (0, 1, 3, 2))
+
+    def _planned_wrench(self) -> None:
+        """The planned ground reaction on each foot, world frame, about the sole point:
+        ``(n, 2, 6)`` (force, torque). The weight is shared as :func:`force_share` splits it;
+        in single support the force acts at the planned ZMP, in double support at the sole
+        points."""
+        pat = self.pattern
+        share = force_share(self.zmp_ref, pat.foot_pos, pat.phase)
+        w = self.robot.mass * GRAVITY
+        out = np.zeros((self.n, 2, 6))
+        both = self.support.all(axis=1)
+        for j, side in enumerate(LEG_ORDER):
+            r = np.zeros((self.n, 3))
+            r[:, :2] = np.where(both[:, None], 0.0, self.zmp_ref - self.foot_p[:, j, :2])
+            f = np.zeros((self.n, 3))
+            f[:, 2] = w * np.asarray(share[side], float)
+            out[:, j, :3] = f
+            out[:, j, 3:] = np.cross(r, f)
+        self._wrench = out
+
+    def _compliant(self, i: int, j: int, q: FloatArray) -> FloatArray:
+        """Servo references that reach ``q`` (6,) under the planned load of sample ``i`` on
+        leg ``j``: a position servo of gain ``kp`` settles ``tau / kp`` short of its reference,
+        and the static joint torques holding the foot's ground reaction ``F`` (base frame) are
+        ``tau = -J^T F``, so the reference is ``q - J^T F / kp`` (leg links' own weight and all
+        inertial loads left out)."""
+        assert self._nik is not None
+        RbT = self.body_R[i].T
+        F = self._wrench[i, j]
+        Fb = np.concatenate([RbT @ F[:3], RbT @ F[3:]])
+        J = chain_jacobian(self._nik[j].chain, q)
+        return q - (J.T @ Fb) / self._kp
 
     def _ik_all(self, body: FloatArray, *, clamp: bool = False) -> FloatArray:
         geom = self.robot.leg
@@ -261,7 +310,7 @@ class WalkingController:
         self.foot_rot = np.zeros((2, 2))  # per foot: roll, pitch correction [rad]
         if self._nik is not None and hasattr(self, "q_ff"):
             for j, ik in enumerate(self._nik):
-                ik.reset(self.q_ff[0, 6 * j : 6 * j + 6])
+                ik.reset(self._q_ik0[6 * j : 6 * j + 6])
 
     @property
     def initial_base_xy(self) -> tuple[float, float]:
@@ -333,9 +382,8 @@ class WalkingController:
                 if r[0] != 0.0 or r[1] != 0.0:
                     Rf = Rf @ rot_x(r[0]) @ rot_y(r[1])
                 if self._nik is not None:
-                    q[6 * j : 6 * j + 6] = (
-                        self._nik[j].solve(RbT @ (self.foot_p[i, j] - body), RbT @ Rf).q
-                    )
+                    qj = self._nik[j].solve(RbT @ (self.foot_p[i, j] - body), RbT @ Rf).q
+                    q[6 * j : 6 * j + 6] = self._compliant(i, j, qj)
                     continue
                 q[6 * j : 6 * j + 6] = leg_ik(
                     geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True, check=False

@@ -10,7 +10,9 @@ Used by ``bipedlab walk`` and the tests. Gaits:
   step width). :meth:`FootstepPlan.hrp2lr_walk`'s 15 cm / 0.7 s gait was tried: the 8.6 kg swing
   leg's inertial reaction moves the ZMP by several centimetres, more than this stabiliser
   corrects (see ``docs/robots.md``).
-* any other robot: a generic gait scaled from its leg length.
+* any other robot (a user robot): a generic gait, 10 % of the leg length per step, 5 % lift,
+  the hip spacing as step width, single support 2 T_c and double support 0.4 T_c with
+  ``T_c = sqrt(z_c / g)`` (:func:`gait_for`; ``docs/robot_files.md``).
 
 The CoM height of the pattern is that of the robot's standing posture (knee at
 ``nominal_knee``), computed from its mass model, so the pendulum the pattern assumes has the
@@ -62,16 +64,20 @@ def gait_for(robot: RobotDescription, n_steps: int) -> tuple[FootstepPlan, Swing
         return FootstepPlan.from_seed000(n_steps=n_steps), SwingProfile.from_seed000()
     if robot.name == "hrp2lr":
         return hrp2lr_gait(n_steps)
+    # the generic gait (docs/robot_files.md): lengths scale with the leg, times with the
+    # pendulum's time constant T_c = sqrt(z_c / g), rounded to control periods
     leg = robot.leg.leg_length
+    t_c = (pattern_com_height(robot) / GRAVITY) ** 0.5
+    dt = robot.control_period
     plan = FootstepPlan(
-        step_length=0.15 * leg,
+        step_length=0.10 * leg,
         step_width=2 * robot.leg.hip_offset_y,
-        t_single=0.8,
-        t_double=0.2,
+        t_single=dt * round(2.0 * t_c / dt),
+        t_double=dt * round(0.4 * t_c / dt),
         n_steps=n_steps,
         t_contact=0.025,
     )
-    return plan, SwingProfile(lift_height=0.08 * leg)
+    return plan, SwingProfile(lift_height=0.05 * leg)
 
 
 @dataclass
