@@ -15,6 +15,10 @@ also steps MuJoCo's C ``mj_step``, compliant contact), (f) bare ``mj_step`` of t
 moved into MuJoCo instead: ``position`` actuators on the motor hinges, one ``mj_step`` call per
 control tick (no sampling, no delay, no voltage limit: lower fidelity), to show what the
 callback costs. Target (issue 10): (e) >= 10x real time.
+
+User robots (issue 13): ``--robot PATH.toml`` runs (a)-(d) for a robot file through
+:class:`~bipedlab.sim.UserSimulator` (numerical IK each tick, warm started); the geared lines are
+skipped. Target (issue 13): the closed loop >= 10x real time on 2 cores.
 """
 
 from __future__ import annotations
@@ -28,11 +32,15 @@ from bipedlab.controllers import WalkingController, WalkingControllerParams
 from bipedlab.patterns import preview_pattern
 from bipedlab.robots import pattern_com_height
 from bipedlab.sim import SimOptions, Simulator, run_closed_loop
+from bipedlab.sim._user_sim import UserSimulator, is_robot_file
 from bipedlab.sim._walk import gait_for
 
 
 def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
-    sim = Simulator(robot, SimOptions(noise=True))
+    if is_robot_file(robot):
+        sim = UserSimulator(robot, SimOptions(noise=True))
+    else:
+        sim = Simulator(robot, SimOptions(noise=True))
     plan, swing = gait_for(sim.robot, steps)
     t0 = time.perf_counter()
     pat = preview_pattern(plan, pattern_com_height(sim.robot), sim.control_period, swing=swing)
@@ -45,7 +53,7 @@ def bench(robot: str, steps: int, repeat: int) -> dict[str, float]:
     for _ in range(repeat):
         # (a) bare MuJoCo: the same model, the same number of physics steps
         sim.reset(ctl.initial_q(), base_xy=ctl.initial_base_xy)
-        sim.data.ctrl[:12] = ctl.initial_q()
+        sim._set_ctrl(ctl.initial_q())
         t = time.perf_counter()
         mujoco.mj_step(sim.model, sim.data, n * sim.substeps)
         best["bare"] = max(best["bare"], sim_time / (time.perf_counter() - t))
@@ -126,16 +134,18 @@ def main() -> None:
     ap.add_argument("--geared", action="store_true", help="the geared-drive lines only")
     a = ap.parse_args()
     for robot in a.robot or ["hansaram7", "hrp2lr"]:
-        g = bench_geared(robot, a.steps, a.repeat)
-        print(
-            f"{robot} geared: closed loop + log {g['geared_log']:.1f}x real time "
-            f"(bare MuJoCo, ideal model {g['ideal_bare']:.1f}x: cost "
-            f"{g['ideal_bare'] / g['geared_log']:.2f}x bare; geared model bare "
-            f"{g['geared_bare']:.1f}x) | PD as MuJoCo position actuators instead of the "
-            f"servo callback: {g['elements_log']:.1f}x"
-            f"{' (fell)' if g.get('elements_fell') else ''}"
-        )
-        if a.geared:
+        user = is_robot_file(robot)
+        if not user:
+            g = bench_geared(robot, a.steps, a.repeat)
+            print(
+                f"{robot} geared: closed loop + log {g['geared_log']:.1f}x real time "
+                f"(bare MuJoCo, ideal model {g['ideal_bare']:.1f}x: cost "
+                f"{g['ideal_bare'] / g['geared_log']:.2f}x bare; geared model bare "
+                f"{g['geared_bare']:.1f}x) | PD as MuJoCo position actuators instead of the "
+                f"servo callback: {g['elements_log']:.1f}x"
+                f"{' (fell)' if g.get('elements_fell') else ''}"
+            )
+        if a.geared and not user:
             continue
         r = bench(robot, a.steps, a.repeat)
         print(

@@ -9,7 +9,11 @@ import json
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``walk`` sub-command."""
     p = sub.add_parser("walk", help="walk a robot on flat ground in MuJoCo (closed loop)")
-    p.add_argument("--robot", required=True, help="robot name (see `bipedlab robots`)")
+    p.add_argument(
+        "--robot",
+        required=True,
+        help="robot name (see `bipedlab robots`) or a robot file ROBOT.toml (docs/robot_files.md)",
+    )
     p.add_argument("--steps", type=int, default=20, help="number of steps (default 20)")
     p.add_argument(
         "--pattern",

@@ -52,6 +52,12 @@ from bipedlab.robots import RobotDescription, com_in_body, pattern_com_height
 
 __all__ = ["WalkingController", "WalkingControllerParams", "robot_stiffness"]
 
+#: Body attitude hold of user robots (:meth:`WalkingController._attitude_step`): estimator
+#: time constant [s], integral time constant [s], largest correction [rad].
+_ATT_TAU = 1.0
+_ATT_TI = 2.0
+_ATT_MAX = 0.2
+
 
 def _series(*k: float) -> float:
     return 1.0 / sum(1.0 / x for x in k)
@@ -198,6 +204,8 @@ class WalkingController:
         # a robot with exact leg chains (a user robot) uses the numerical IK, warm started
         chains = getattr(robot, "leg_chains", None)
         self._nik: list[ChainIK] | None = None
+        self.attitude: FloatArray = np.zeros(2)
+        self.attitude_corr: FloatArray = np.zeros(2)
         if chains:
             q0 = robot.standing_joint_angles()
             self._nik = [ChainIK(c, q_init=q0[6 * j : 6 * j + 6]) for j, c in enumerate(chains)]
@@ -253,7 +261,7 @@ class WalkingController:
         share = force_share(self.zmp_ref, pat.foot_pos, pat.phase)
         w = self.robot.mass * GRAVITY
         out = np.zeros((self.n, 2, 6))
-        both = self.support.all(axis=1)
+        both = np.asarray(np.all(self.support, axis=1), dtype=bool)
         for j, side in enumerate(LEG_ORDER):
             r = np.zeros((self.n, 3))
             r[:, :2] = np.where(both[:, None], 0.0, self.zmp_ref - self.foot_p[:, j, :2])
@@ -274,7 +282,23 @@ class WalkingController:
         F = self._wrench[i, j]
         Fb = np.concatenate([RbT @ F[:3], RbT @ F[3:]])
         J = chain_jacobian(self._nik[j].chain, q)
-        return q - (J.T @ Fb) / self._kp
+        out: FloatArray = q - (J.T @ Fb) / self._kp
+        return out
+
+    def _attitude_step(self, obs: Observation, i: int) -> None:
+        """Body attitude hold (user robots, whose position servos may be soft): roll and pitch
+        estimated by a complementary filter (gyro integrated, pulled towards the
+        accelerometer's gravity direction with time constant ``_ATT_TAU``), and an integral
+        correction (time constant ``_ATT_TI``, at most ``_ATT_MAX``) of the body orientation
+        the legs are commanded to, so that the estimated attitude follows the pattern's."""
+        a, g, dt = obs.accel, obs.gyro, self.dt
+        acc = np.array([math.atan2(a[1], a[2]), math.atan2(-a[0], a[2])])
+        est = self.attitude + dt * np.array([g[0], g[1]])
+        self.attitude = est + (dt / _ATT_TAU) * (acc - est)
+        plan = self.pattern.body_rpy[i][:2]
+        self.attitude_corr = np.clip(
+            self.attitude_corr - (dt / _ATT_TI) * (self.attitude - plan), -_ATT_MAX, _ATT_MAX
+        )
 
     def _ik_all(self, body: FloatArray, *, clamp: bool = False) -> FloatArray:
         geom = self.robot.leg
@@ -308,6 +332,8 @@ class WalkingController:
         self.stabilizer.reset()
         self.shift = np.zeros(2)
         self.foot_rot = np.zeros((2, 2))  # per foot: roll, pitch correction [rad]
+        self.attitude = np.zeros(2)  # estimated body roll, pitch [rad] (user robots)
+        self.attitude_corr = np.zeros(2)  # commanded body roll, pitch correction [rad]
         if self._nik is not None and hasattr(self, "q_ff"):
             for j, ik in enumerate(self._nik):
                 ik.reset(self._q_ik0[6 * j : 6 * j + 6])
@@ -369,11 +395,16 @@ class WalkingController:
         self.shift = corr.body_shift
         self.foot_rot = corr.foot_rotation
         # IK only when some correction is active; else the precomputed angles
-        if self.shift.any() or self.foot_rot.any():
+        if self._nik is not None:
+            self._attitude_step(obs, i)
+        if self.shift.any() or self.foot_rot.any() or self.attitude_corr.any():
             body = self.body_p[i].copy()
             body[0] += self.shift[0]
             body[1] += self.shift[1]
-            RbT = self.body_R[i].T
+            Rb = self.body_R[i]
+            if self.attitude_corr.any():
+                Rb = Rb @ rot_x(self.attitude_corr[0]) @ rot_y(self.attitude_corr[1])
+            RbT = Rb.T
             q = np.empty(12)
             geom = self.robot.leg
             for j, side in enumerate(LEG_ORDER):
