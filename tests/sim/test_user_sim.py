@@ -64,3 +64,16 @@ def test_stands_two_seconds(sim: UserSimulator) -> None:
     w = sim.robot.mass * GRAVITY
     assert abs(obs.foot_force[:, 2].sum() - w) < 0.01 * w
     np.testing.assert_allclose(obs.foot_force[:, 2], ts.foot_fz, rtol=0.01)
+
+
+def test_compiled_jacobian_equals_chain_jacobian(sim: UserSimulator) -> None:
+    """``ChainIK.jacobian`` (compiled, used per tick by the walker) is ``chain_jacobian``."""
+    from bipedlab.kinematics import ChainIK, chain_jacobian
+
+    rng = np.random.default_rng(5)
+    for ch in sim.robot.leg_chains:
+        ik = ChainIK(ch)
+        for _ in range(5):
+            q = rng.uniform(ch.lo, ch.hi)
+            # the same products in the same order up to numpy's summation: rounding only
+            np.testing.assert_allclose(ik.jacobian(q), chain_jacobian(ch, q), atol=1e-14)

@@ -41,7 +41,6 @@ from bipedlab.controllers._types import JointCommand, Observation
 from bipedlab.kinematics import (
     LEG_ORDER,
     ChainIK,
-    chain_jacobian,
     leg_ik,
     rot_x,
     rot_y,
@@ -281,7 +280,7 @@ class WalkingController:
         RbT = self.body_R[i].T
         F = self._wrench[i, j]
         Fb = np.concatenate([RbT @ F[:3], RbT @ F[3:]])
-        J = chain_jacobian(self._nik[j].chain, q)
+        J = self._nik[j].jacobian(q)
         out: FloatArray = q - (J.T @ Fb) / self._kp
         return out
 

@@ -270,6 +270,18 @@ class ChainIK:
             self._q = 0.5 * (self.chain.lo + self.chain.hi)
         self.last: NumericalIKResult | None = None
 
+    def jacobian(self, q: np.ndarray) -> np.ndarray:
+        """Geometric Jacobian of the sole frame at ``q`` (n) [rad], (6, n), as
+        :func:`~bipedlab.kinematics.chain_jacobian` (linear rows first, base frame), computed by
+        the compiled core (no input checks: ``q`` must be n finite floats)."""
+        c = self.chain
+        J = np.empty((6, c.n))
+        p = np.empty(3)
+        R = np.empty((3, 3))
+        qq = np.ascontiguousarray(q, dtype=float)
+        _core().fk_jac(c.axes, c.pos, c.rot, c.anchor, c.sign, c.sole_p, c.sole_rot, qq, J, p, R)
+        return J
+
     @property
     def q(self) -> np.ndarray:
         """The warm start of the next solve: the previous answer [rad] (a copy)."""

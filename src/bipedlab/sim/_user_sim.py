@@ -277,6 +277,9 @@ class UserSimulator(Simulator):
         G = mujoco.mjtObj.mjOBJ_GEOM
         self._sole_geoms = [np.array([oid(G, g) for g in u.leg(s).sole_geoms]) for s in LEG_ORDER]
         self._sole_geom = np.concatenate(self._sole_geoms)  # all sole boxes (reset's placing)
+        self._foot_of = np.full(m.ngeom, -1, dtype=int)  # geom -> foot (0, 1) or -1
+        for k, g in enumerate(self._sole_geoms):
+            self._foot_of[g] = k
         planes = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE]
         if not planes:
             raise ParameterError("mjcf", "a floor (a plane geom in the world)", "none")
@@ -333,7 +336,8 @@ class UserSimulator(Simulator):
             d.ctrl[self._held_act] = self._held_ctrl
 
     def _per_foot(self, fvert: np.ndarray, other: np.ndarray) -> np.ndarray:
-        return np.array([fvert[np.isin(other, g)].sum() for g in self._sole_geoms])
+        k = self._foot_of[other]
+        return np.array([fvert[k == 0].sum(), fvert[k == 1].sum()])
 
     def observe(self) -> Observation:
         """The current sensor readings, as :meth:`Simulator.observe`, with bipedlab's joint signs
@@ -342,10 +346,13 @@ class UserSimulator(Simulator):
         d = self.data
         Rs = d.site_xmat[self._sole_site].reshape(2, 3, 3)
         # the foot's weight in the sole frame, and its moment about the sole point
-        w = np.einsum("kji,j->ki", Rs, np.array([0.0, 0.0, -_G])) * self._foot_mass[:, None]
-        c = d.subtree_com[self._foot_body] - d.site_xpos[self._sole_site]
-        c = np.einsum("kji,kj->ki", Rs, c)
-        mw = np.cross(c, w)
+        w = (-_G * self._foot_mass)[:, None] * Rs[:, 2, :]  # R^T (0, 0, -m g)
+        dv = d.subtree_com[self._foot_body] - d.site_xpos[self._sole_site]
+        c = np.matmul(dv[:, None, :], Rs)[:, 0, :]  # R^T dv
+        mw = np.empty((2, 3))
+        mw[:, 0] = c[:, 1] * w[:, 2] - c[:, 2] * w[:, 1]
+        mw[:, 1] = c[:, 2] * w[:, 0] - c[:, 0] * w[:, 2]
+        mw[:, 2] = c[:, 0] * w[:, 1] - c[:, 1] * w[:, 0]
         force = obs.foot_force - w
         torque = obs.foot_torque - mw
         return dataclasses.replace(
