@@ -24,7 +24,6 @@ import numpy as np
 
 from bipedlab._errors import ParameterError
 from bipedlab.kinematics import LegChain
-from bipedlab.kinematics._chain import axis_rotation
 from bipedlab.robots._description import RobotDescription
 
 __all__ = ["UserRobotDescription"]
@@ -102,19 +101,37 @@ class UserRobotDescription(RobotDescription):
         q = np.asarray(q, dtype=float)
         single = q.ndim == 1
         q2 = q[None, :] if single else q
-        acc = np.tile(self.body_mass * np.asarray(self.body_com), (q2.shape[0], 1))
+        n = q2.shape[0]
+        acc = np.tile(self.body_mass * np.asarray(self.body_com), (n, 1))
         lm = np.asarray(self.link_mass)
         lc = np.asarray(self.link_com)
         for k, ch in enumerate(self.leg_chains):
-            for n in range(q2.shape[0]):
-                p = np.zeros(3)
-                R = np.eye(3)
-                for i, jt in enumerate(ch.joints):
-                    Rb = R @ ch.rot[i]
-                    pb = p + R @ ch.pos[i]
-                    a = pb + Rb @ ch.anchor[i]
-                    R = Rb @ axis_rotation(np.asarray(jt.axis), jt.sign * q2[n, 6 * k + i])
-                    p = a - R @ ch.anchor[i]
-                    acc[n] += lm[k, i] * (p + R @ lc[k, i])
+            p = np.zeros((n, 3))
+            R = np.tile(np.eye(3), (n, 1, 1))
+            for i, jt in enumerate(ch.joints):
+                Rb = R @ ch.rot[i]
+                a = p + R @ ch.pos[i] + Rb @ ch.anchor[i]
+                R = Rb @ _axis_rotations(np.asarray(jt.axis), jt.sign * q2[:, 6 * k + i])
+                p = a - R @ ch.anchor[i]
+                acc += lm[k, i] * (p + R @ lc[k, i])
         com = acc / self.total_mass
         return com[0] if single else com
+
+
+def _axis_rotations(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Rotations by ``angles`` (N,) [rad] about the unit vector ``axis``, (N, 3, 3)
+    (Rodrigues' formula, as :func:`bipedlab.kinematics._chain.axis_rotation`)."""
+    x, y, z = axis
+    c, s = np.cos(angles), np.sin(angles)
+    t = 1.0 - c
+    out = np.empty((angles.shape[0], 3, 3))
+    out[:, 0, 0] = c + t * x * x
+    out[:, 0, 1] = t * x * y - s * z
+    out[:, 0, 2] = t * x * z + s * y
+    out[:, 1, 0] = t * x * y + s * z
+    out[:, 1, 1] = c + t * y * y
+    out[:, 1, 2] = t * y * z - s * x
+    out[:, 2, 0] = t * x * z - s * y
+    out[:, 2, 1] = t * y * z + s * x
+    out[:, 2, 2] = c + t * z * z
+    return out
