@@ -38,11 +38,24 @@ from bipedlab._params import check_int, check_range
 from bipedlab._typing import FloatArray
 from bipedlab.control.walking import WalkingStabilizer, WalkingStabilizerParams
 from bipedlab.controllers._types import JointCommand, Observation
-from bipedlab.kinematics import LEG_ORDER, leg_ik, rot_x, rot_y, rpy_to_matrix
-from bipedlab.patterns import WalkingPattern
+from bipedlab.kinematics import (
+    LEG_ORDER,
+    ChainIK,
+    leg_ik,
+    rot_x,
+    rot_y,
+    rpy_to_matrix,
+)
+from bipedlab.patterns import WalkingPattern, force_share
 from bipedlab.robots import RobotDescription, com_in_body, pattern_com_height
 
 __all__ = ["WalkingController", "WalkingControllerParams", "robot_stiffness"]
+
+#: Body attitude hold of user robots (:meth:`WalkingController._attitude_step`): estimator
+#: time constant [s], integral time constant [s], largest correction [rad].
+_ATT_TAU = 1.0
+_ATT_TI = 2.0
+_ATT_MAX = 0.2
 
 
 def _series(*k: float) -> float:
@@ -113,7 +126,8 @@ class WalkingControllerParams:
     ) -> WalkingControllerParams:
         """Gains derived from ``robot`` by :meth:`WalkingStabilizerParams.design`
         (docs/robots.md): stiffnesses from :func:`robot_stiffness`, the rocking mode damped to
-        zeta = 0.3, foot-torque time constant 50 ms, recovery 0.2 s, DCM rate = omega.
+        zeta = 0.3, foot-torque time constant 50 ms, recovery 0.2 s (or half the largest the
+        static check of the design allows, if that is less), DCM rate = omega.
 
         Args:
             robot: The robot.
@@ -122,6 +136,11 @@ class WalkingControllerParams:
         if com_height is None:
             com_height = pattern_com_height(robot)
         ankle, rock = robot_stiffness(robot)
+        # foot-rotation return time: 0.2 s, or half the largest that keeps the compliant ankle's
+        # static stiffness above m g z_c for a robot with soft ankle servos (the built-in robots
+        # allow 1.6 s and more, so they keep 0.2 s)
+        t_torque = 0.05
+        t_max = ankle * t_torque / (robot.mass * GRAVITY * com_height)
         d = WalkingStabilizerParams.design(
             com_height=com_height,
             mass=robot.mass,
@@ -129,6 +148,8 @@ class WalkingControllerParams:
             ankle_stiffness=ankle,
             rocking_stiffness=rock,
             sole_length=robot.sole.length,
+            t_torque=t_torque,
+            t_recover=min(0.2, 0.5 * t_max),
         )
         return cls(stabilizer=d, min_force=0.04 * robot.mass * GRAVITY)
 
@@ -179,6 +200,15 @@ class WalkingController:
         self.stabilizer = WalkingStabilizer(
             self.stabilizer_params, cop_limit=cop_lim, min_force=prm.min_force
         )
+        # a robot with exact leg chains (a user robot) uses the numerical IK, warm started
+        chains = getattr(robot, "leg_chains", None)
+        self._nik: list[ChainIK] | None = None
+        self.attitude: FloatArray = np.zeros(2)
+        self.attitude_corr: FloatArray = np.zeros(2)
+        if chains:
+            q0 = robot.standing_joint_angles()
+            self._nik = [ChainIK(c, q_init=q0[6 * j : 6 * j + 6]) for j, c in enumerate(chains)]
+            self._kp = np.asarray(robot.servo.kp, float)
         self._prepare()
         self.reset()
 
@@ -196,6 +226,8 @@ class WalkingController:
         self.zmp_ref = np.asarray(pat.zmp_ref, float)
         self._com_ref = np.asarray(pat.com, float)
         self._phase = np.stack([np.asarray(pat.phase[s], float) for s in ("left", "right")], axis=1)
+        if self._nik is not None:
+            self._planned_wrench()
         if self.params.com_iterations > 0:
             # start from the CoM offset of the standing posture, then iterate
             c0 = com_in_body(robot, robot.standing_joint_angles())
@@ -209,13 +241,77 @@ class WalkingController:
             body += pat.com - com
             q = self._ik_all(body, clamp=it < self.params.com_iterations - 1)
         self.body_p: FloatArray = body
+        self._q_ik0 = q[0].copy()
+        if self._nik is not None:  # servo references under the planned load (_compliant)
+            q = q.copy()
+            for i in range(self.n):
+                for j in range(2):
+                    q[i, 6 * j : 6 * j + 6] = self._compliant(i, j, q[i, 6 * j : 6 * j + 6])
         self.q_ff: FloatArray = q
         # per-foot constant pieces of the measured-ZMP computation
         self._foot_R_T = np.transpose(self.foot_R, (0, 1, 3, 2))
 
+    def _planned_wrench(self) -> None:
+        """The planned ground reaction on each foot, world frame, about the sole point:
+        ``(n, 2, 6)`` (force, torque). The weight is shared as :func:`force_share` splits it;
+        in single support the force acts at the planned ZMP, in double support at the sole
+        points."""
+        pat = self.pattern
+        share = force_share(self.zmp_ref, pat.foot_pos, pat.phase)
+        w = self.robot.mass * GRAVITY
+        out = np.zeros((self.n, 2, 6))
+        both = np.asarray(np.all(self.support, axis=1), dtype=bool)
+        for j, side in enumerate(LEG_ORDER):
+            r = np.zeros((self.n, 3))
+            r[:, :2] = np.where(both[:, None], 0.0, self.zmp_ref - self.foot_p[:, j, :2])
+            f = np.zeros((self.n, 3))
+            f[:, 2] = w * np.asarray(share[side], float)
+            out[:, j, :3] = f
+            out[:, j, 3:] = np.cross(r, f)
+        self._wrench = out
+
+    def _compliant(self, i: int, j: int, q: FloatArray) -> FloatArray:
+        """Servo references that reach ``q`` (6,) under the planned load of sample ``i`` on
+        leg ``j``: a position servo of gain ``kp`` settles ``tau / kp`` short of its reference,
+        and the static joint torques holding the foot's ground reaction ``F`` (base frame) are
+        ``tau = -J^T F``, so the reference is ``q - J^T F / kp`` (leg links' own weight and all
+        inertial loads left out)."""
+        assert self._nik is not None
+        RbT = self.body_R[i].T
+        F = self._wrench[i, j]
+        Fb = np.concatenate([RbT @ F[:3], RbT @ F[3:]])
+        J = self._nik[j].jacobian(q)
+        out: FloatArray = q - (J.T @ Fb) / self._kp
+        return out
+
+    def _attitude_step(self, obs: Observation, i: int) -> None:
+        """Body attitude hold (user robots, whose position servos may be soft): roll and pitch
+        estimated by a complementary filter (gyro integrated, pulled towards the
+        accelerometer's gravity direction with time constant ``_ATT_TAU``), and an integral
+        correction (time constant ``_ATT_TI``, at most ``_ATT_MAX``) of the body orientation
+        the legs are commanded to, so that the estimated attitude follows the pattern's."""
+        a, g, dt = obs.accel, obs.gyro, self.dt
+        acc = np.array([math.atan2(a[1], a[2]), math.atan2(-a[0], a[2])])
+        est = self.attitude + dt * np.array([g[0], g[1]])
+        self.attitude = est + (dt / _ATT_TAU) * (acc - est)
+        plan = self.pattern.body_rpy[i][:2]
+        self.attitude_corr = np.clip(
+            self.attitude_corr - (dt / _ATT_TI) * (self.attitude - plan), -_ATT_MAX, _ATT_MAX
+        )
+
     def _ik_all(self, body: FloatArray, *, clamp: bool = False) -> FloatArray:
         geom = self.robot.leg
         q = np.empty((self.n, 12))
+        if self._nik is not None:
+            # numerical IK along the pattern, each sample warm started from the previous one
+            for ik in self._nik:
+                ik.reset()
+            for i in range(self.n):
+                Rb = self.body_R[i]
+                for j, ik in enumerate(self._nik):
+                    r = ik.solve(Rb.T @ (self.foot_p[i, j] - body[i]), Rb.T @ self.foot_R[i, j])
+                    q[i, 6 * j : 6 * j + 6] = r.q
+            return q
         for i in range(self.n):
             Rb = self.body_R[i]
             for j, side in enumerate(LEG_ORDER):
@@ -235,6 +331,11 @@ class WalkingController:
         self.stabilizer.reset()
         self.shift = np.zeros(2)
         self.foot_rot = np.zeros((2, 2))  # per foot: roll, pitch correction [rad]
+        self.attitude = np.zeros(2)  # estimated body roll, pitch [rad] (user robots)
+        self.attitude_corr = np.zeros(2)  # commanded body roll, pitch correction [rad]
+        if self._nik is not None and hasattr(self, "q_ff"):
+            for j, ik in enumerate(self._nik):
+                ik.reset(self._q_ik0[6 * j : 6 * j + 6])
 
     @property
     def initial_base_xy(self) -> tuple[float, float]:
@@ -293,11 +394,16 @@ class WalkingController:
         self.shift = corr.body_shift
         self.foot_rot = corr.foot_rotation
         # IK only when some correction is active; else the precomputed angles
-        if self.shift.any() or self.foot_rot.any():
+        if self._nik is not None:
+            self._attitude_step(obs, i)
+        if self.shift.any() or self.foot_rot.any() or self.attitude_corr.any():
             body = self.body_p[i].copy()
             body[0] += self.shift[0]
             body[1] += self.shift[1]
-            RbT = self.body_R[i].T
+            Rb = self.body_R[i]
+            if self.attitude_corr.any():
+                Rb = Rb @ rot_x(self.attitude_corr[0]) @ rot_y(self.attitude_corr[1])
+            RbT = Rb.T
             q = np.empty(12)
             geom = self.robot.leg
             for j, side in enumerate(LEG_ORDER):
@@ -305,6 +411,10 @@ class WalkingController:
                 r = self.foot_rot[j]
                 if r[0] != 0.0 or r[1] != 0.0:
                     Rf = Rf @ rot_x(r[0]) @ rot_y(r[1])
+                if self._nik is not None:
+                    qj = self._nik[j].solve(RbT @ (self.foot_p[i, j] - body), RbT @ Rf).q
+                    q[6 * j : 6 * j + 6] = self._compliant(i, j, qj)
+                    continue
                 q[6 * j : 6 * j + 6] = leg_ik(
                     geom, RbT @ (self.foot_p[i, j] - body), RbT @ Rf, side, clamp=True, check=False
                 )
