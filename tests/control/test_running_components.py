@@ -106,11 +106,12 @@ def test_impact_absorber_thresholds_and_scaling():
 
 
 def test_distribution_single_double_trim_gamma():
-    fd = np.array([[0, 0, 200.0], [0, 0, 100.0]])
+    # rows (left, right) = seed's (i = 2, i = 1): f_1z^d = 200 N on the right, f_2z^d = 100 N
+    fd = np.array([[0, 0, 100.0], [0, 0, 200.0]])
     d = distribute_torque(RunPhase.RIGHT, [5.0, 3.0], fd, 0.12)
-    assert d.tau_s.tolist() == [[5.0, 3.0], [0.0, 0.0]] and d.df_z_s == -100.0  # (36),(37),(40)
+    assert d.tau_s.tolist() == [[0.0, 0.0], [5.0, 3.0]] and d.df_z_s == -100.0  # (36),(37),(40)
     d = distribute_torque(RunPhase.LEFT, [5.0, 3.0], fd, 0.12)
-    assert d.tau_s.tolist() == [[0.0, 0.0], [5.0, 3.0]]
+    assert d.tau_s.tolist() == [[5.0, 3.0], [0.0, 0.0]]
     # double: df_s = trim(2*6/0.12 - 100, -300, 300) = 0; gamma = (300 - 0)/600 = 0.5
     d = distribute_torque(RunPhase.DOUBLE, [6.0, 4.0], fd, 0.12)
     assert d.df_z_s == pytest.approx(0.0) and d.gamma == pytest.approx(0.5)
@@ -119,7 +120,7 @@ def test_distribution_single_double_trim_gamma():
     # trim active: 2*60/0.12 - 100 = 900 -> 300; gamma = 0 (all on left); leftover torque
     d = distribute_torque(RunPhase.DOUBLE, [60.0, 0.0], fd, 0.12)
     assert d.df_z_s == 300.0 and d.gamma == 0.0
-    assert d.tau_s[1, 0] == pytest.approx(60.0 - 0.12 * 400.0 / 2)
+    assert d.tau_s[0, 0] == pytest.approx(60.0 - 0.12 * 400.0 / 2)
     # guard: no designed force -> gamma 1/2, no difference
     d = distribute_torque(RunPhase.DOUBLE, [6.0, 0.0], np.zeros((2, 3)), 0.12)
     assert d.gamma == 0.5 and d.df_z_s == 0.0
@@ -127,7 +128,8 @@ def test_distribution_single_double_trim_gamma():
 
 
 def test_foot_elevation_eq_34_35():
-    np.testing.assert_allclose(foot_elevation([0.0, 0.0], 0.002, 0.004), [0.004, 0.0])
+    # (left, right): the right foot (i = 1) rises by dz_b / 2, the left (i = 2) sinks by it
+    np.testing.assert_allclose(foot_elevation([0.0, 0.0], 0.002, 0.004), [0.0, 0.004])
     np.testing.assert_allclose(
         foot_elevation([0.1, 0.2], np.array([0.001, 0.0]), 0.0), [0.101, 0.2]
     )
@@ -174,7 +176,8 @@ def _stabilizer(**flags):
 
 
 def _inputs(phase=RunPhase.DOUBLE, fz=(152.0, 152.0), tau_x=0.0):
-    pd = np.array([[0.0, -0.06, -0.7], [0.0, 0.06, -0.7]])
+    """Inputs of one tick, feet (left, right) as RunningInputs takes them."""
+    pd = np.array([[0.0, 0.06, -0.7], [0.0, -0.06, -0.7]])
     eye = np.stack([np.eye(3), np.eye(3)])
     f = np.array([[0, 0, fz[0]], [0, 0, fz[1]]], float)
     return RunningInputs(
@@ -209,11 +212,11 @@ def test_running_stabilizer_nominal_is_identity_and_ablation_and_popc_hook():
     off = RunningStabilizer(_stabilizer(posture_on=False))
     assert off.step(x).posture_angles[0] == 0.0
     # Impact: 1000 N total lifts both feet; with the PO/PC hook each foot gets its own offset.
-    hit = _inputs(phase=RunPhase.RIGHT, fz=(1000.0, 0.0))
-    assert st.step(hit).dz_a[0] > 0
+    hit = _inputs(phase=RunPhase.RIGHT, fz=(0.0, 1000.0))
+    assert (st.step(hit).dz_a > 0).all()
     po = RunningStabilizer(_stabilizer(), landing=PoPcFeet(PoPcParams(dt=0.001, dz_pc_max_m=0.01)))
     po.step(_inputs(phase=RunPhase.FLIGHT, fz=(0.0, 0.0)))
-    y = _inputs(phase=RunPhase.RIGHT, fz=(1000.0, 0.0))
+    y = _inputs(phase=RunPhase.RIGHT, fz=(0.0, 1000.0))
     y.p_feet_d = y.p_feet_d - np.array([0.0, 0.0, 0.001])  # plan pushes 1 mm down under load
     out = po.step(y)
-    assert out.dz_a[0] > 0 and out.dz_a[1] == 0.0
+    assert out.dz_a[1] > 0 and out.dz_a[0] == 0.0  # the loaded right foot's PO/PC only

@@ -9,6 +9,7 @@ import bipedlab.patterns as patterns
 import bipedlab.patterns.running as running
 from bipedlab._errors import UnknownNameError
 from bipedlab._math import smoothstep5
+from bipedlab.kinematics import LEG_ORDER
 from bipedlab.patterns import RunningPattern, RunningPatternParams, running_pattern
 
 
@@ -37,8 +38,9 @@ def test_smoothstep5_ends_and_derivatives():
 
 
 def test_foot_order_matches_the_geometry(pat):
-    right, left = RunningPattern.foot_index("right"), RunningPattern.foot_index("left")
-    assert (right, left) == (0, 1) and running.FEET == ("right", "left")
+    left, right = RunningPattern.foot_index("left"), RunningPattern.foot_index("right")
+    # one foot order in the whole package: the pattern's arrays follow kinematics.LEG_ORDER
+    assert (left, right) == (0, 1) and running.FEET == LEG_ORDER == ("left", "right")
     # y points left: at the start the left foot stands at +w/2, the right one at -w/2
     w = pat.params.step_width
     assert pat.foot_pos[0, left, 1] == pytest.approx(w / 2, abs=1e-15)
@@ -46,7 +48,7 @@ def test_foot_order_matches_the_geometry(pat):
     # the first single support is the left foot's (RunPhase.LEFT, left foot alone in contact)
     single = np.flatnonzero(pat.contact.sum(axis=1) == 1)
     assert pat.run_phase(int(single[0])).value == "left"
-    assert pat.contact[single[0]].tolist() == [False, True]
+    assert pat.contact[single[0]].tolist() == [True, False]
     # each planned touchdown puts the named foot on the ground at that sample
     for t_td, foot, after_flight in pat.touchdowns:
         i = int(round(t_td / pat.dt))

@@ -21,7 +21,8 @@ __all__ = ["FootTorqueControl"]
 
 
 class FootTorqueControl:
-    """Eqs. (28)-(31) for both feet (index 0 right, 1 left).
+    """Eqs. (28)-(31) for both feet (rows (left, right), ``kinematics.LEG_ORDER``; the two feet
+    are independent loops).
 
     Args:
         params: :class:`TwoDofParams` of each axis (e.g. ``TwoDofParams.foot_torque(k_e, dt)``).

@@ -25,6 +25,7 @@ from bipedlab.control.lip import LIPParams, LIPStabilizer
 from bipedlab.control.passivity import PassivityObserverController, PoPcParams
 from bipedlab.control.posture import BodyPostureController, BodyPostureParams, body_pose
 from bipedlab.control.twodof import TwoDofParams
+from bipedlab.kinematics import LEG_ORDER
 
 __all__ = [
     "FootLandingController",
@@ -35,6 +36,8 @@ __all__ = [
     "RunningStabilizerParams",
 ]
 
+_LEFT, _RIGHT = LEG_ORDER.index("left"), LEG_ORDER.index("right")
+
 
 class FootLandingController(Protocol):
     """Per-foot vertical landing controller: the impact-absorber slot of the stabiliser."""
@@ -42,7 +45,8 @@ class FootLandingController(Protocol):
     def reset(self) -> None: ...
 
     def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
-        """Vertical foot forces (2,) [N] and planned foot heights (2,) [m] -> offsets (2,) [m]."""
+        """Vertical foot forces (2,) [N] and planned foot heights (2,) [m] -> offsets (2,) [m],
+        each (left, right)."""
         ...
 
 
@@ -58,7 +62,7 @@ class PoPcFeet:
             pc.reset()
 
     def step_feet(self, f_z: FloatArray, z_plan_next: FloatArray) -> FloatArray:
-        """Offsets z1(k+1) - z2(k+1) of both feet [m]."""
+        """Offsets z1(k+1) - z2(k+1) of both feet (left, right) [m]."""
         fz = np.maximum(np.asarray(f_z, float), 0.0)
         zp = np.asarray(z_plan_next, float)
         return np.array([self._pc[i].step(float(fz[i]), float(zp[i])) - zp[i] for i in range(2)])
@@ -114,7 +118,8 @@ class RunningStabilizerParams:
 
 @dataclass
 class RunningInputs:
-    """One tick's inputs. Feet index 0 = right, 1 = left; all positions in the base frame with
+    """One tick's inputs. Feet rows in ``kinematics.LEG_ORDER``: index 0 = left, 1 = right (seed
+    001's i = 2, 1: :mod:`bipedlab.control.distribution`); all positions in the base frame with
     p_B^in at the origin (seed 001 eqs. (1)-(2)).
 
     Fields:
@@ -146,7 +151,9 @@ class RunningInputs:
 
 @dataclass
 class RunningOutputs:
-    """One tick's outputs (inputs of the IK, eq. (3)) and diagnostics."""
+    """One tick's outputs (inputs of the IK, eq. (3)) and diagnostics; per-foot rows (``p_feet``,
+    ``r_feet``, ``tau_s``, ``dz_a``, ``limits``) are (left, right) as in :class:`RunningInputs`;
+    ``df_z_s`` and ``gamma`` as in :class:`~bipedlab.control.distribution.Distribution`."""
 
     p_body: FloatArray
     r_body: FloatArray
@@ -222,7 +229,7 @@ class RunningStabilizer:
         dz_a = self.landing.step_feet(f[:, 2], pfd[:, 2]) if p.impact_on else np.zeros(2)
         dz_b = (
             self.force_difference.step(
-                f[0, 2], f[1, 2], dist.df_z_s, both_in_contact=bool(contact.all())
+                f[_RIGHT, 2], f[_LEFT, 2], dist.df_z_s, both_in_contact=bool(contact.all())
             )
             if p.force_difference_on
             else 0.0

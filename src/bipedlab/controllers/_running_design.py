@@ -26,9 +26,7 @@ from bipedlab.control.running import (
     RunningStabilizerParams,
 )
 from bipedlab.control.twodof import TwoDofParams
-from bipedlab.kinematics import LEG_ORDER
 from bipedlab.patterns.running import (
-    FEET,
     MassModel,
     RunningPattern,
     RunningPatternParams,
@@ -164,8 +162,7 @@ def leg_stiffness(robot: RobotDescription, pattern: RunningPattern) -> float:
     1.1e5 N/m at knee 1.0 rad, where the formula gives 1.3e5 N/m).
     """
     f = pattern.f_d[:, :, 2]
-    i, k = np.unravel_index(int(np.argmax(f)), f.shape)
-    j = LEG_ORDER.index(FEET[int(k)])
+    i, j = np.unravel_index(int(np.argmax(f)), f.shape)  # sample, foot (LEG_ORDER, as q)
     q_k = float(pattern.q[i, 6 * j + 3]) if pattern.q is not None else robot.nominal_knee
     geom = robot.leg
     lever = 0.5 * (geom.thigh + geom.shank) * math.sin(q_k / 2)

@@ -23,7 +23,6 @@ from bipedlab.controllers._types import JointCommand, Observation
 from bipedlab.estimation import AttitudeKalman, AttitudeKalmanParams
 from bipedlab.kinematics import LEG_ORDER, feet_fk, leg_ik, rpy_to_matrix
 from bipedlab.patterns.running import (
-    FEET,
     PHASE_CODES,
     RegeneratedCom,
     RunningPattern,
@@ -51,8 +50,6 @@ KALMAN = AttitudeKalmanParams(
     initial_angle_std=0.01, initial_bias_std=0.002, accel_angle_noise=0.5, estimate_bias=False
 )
 _FLIGHT_CODE = PHASE_CODES.index(RunPhase.FLIGHT)
-#: index of FEET (right, left) in LEG_ORDER (left, right)
-_LO = [LEG_ORDER.index(s) for s in FEET]
 
 
 class RunningController:
@@ -210,17 +207,16 @@ class RunningController:
     def step(self, obs: Observation) -> JointCommand:
         """One servo tick: sensors in, joint references out."""
         pat = self.pattern
-        geom = self.robot.leg
         roll, pitch = self.kalman.step(obs.gyro, obs.accel, self.dt)
         rp = np.array([roll, pitch])
         r_b = rpy_to_matrix(roll, pitch, 0.0)
         qm = obs.q
         if qm.shape != (12,) or not math.isfinite(float(qm.sum())):
             raise ParameterError("obs.q", "12 finite joint angles [rad]", qm)
-        pl, rl, pr, rr = feet_fk(geom, np.zeros(3), r_b, qm, check=False)
-        p_feet, r_feet = np.stack([pr, pl]), np.stack([rr, rl])
-        f = np.stack([r_feet[k] @ obs.foot_force[_LO[k]] for k in range(2)])
-        tau = np.stack([r_feet[k] @ obs.foot_torque[_LO[k]] for k in range(2)])
+        # feet in LEG_ORDER (left, right), as the pattern's arrays and the observation's
+        p_feet, r_feet = self._feet(r_b, qm)
+        f = np.stack([r_feet[k] @ obs.foot_force[k] for k in range(2)])
+        tau = np.stack([r_feet[k] @ obs.foot_torque[k] for k in range(2)])
         i = self._clock(f[:, 2])
         # servo-lag lead (not in seed 001, docs/running.md): the joint references are read
         # ``lead_s`` ahead of the pattern clock; phase and designed forces are not. While a
@@ -232,9 +228,8 @@ class RunningController:
         # R_B^d: the pattern's body attitude (roll/pitch that keep the centroidal angular
         # momentum near zero, docs/running.md; upright without the momentum correction)
         r_bd = rpy_to_matrix(*pat.body_rpy[j])
-        # eqs. (1)-(2): feet relative to p_B^in = origin (right, left order)
-        pl_d, rl_d, pr_d, rr_d = feet_fk(geom, np.zeros(3), r_bd, q_d, check=False)
-        p_feet_d, r_feet_d = np.stack([pr_d, pl_d]), np.stack([rr_d, rl_d])
+        # eqs. (1)-(2): feet relative to p_B^in = origin
+        p_feet_d, r_feet_d = self._feet(r_bd, q_d)
         # leg-compliance feed-forward (not in seed 001, docs/running.md): lower each sole by
         # its designed vertical force over the leg's stiffness (lengthen the leg)
         dz_ff = (
@@ -309,6 +304,15 @@ class RunningController:
         lg["regen_offset"].append(lg_dc.copy())
         return JointCommand(q=q)
 
+    def _feet(self, r_b: FloatArray, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Sole positions (2, 3) [m] and orientations (2, 3, 3) relative to the body origin for
+        body attitude ``r_b`` and joint angles ``q``, feet in LEG_ORDER (left, right)."""
+        pl, rl, pr, rr = feet_fk(self.robot.leg, np.zeros(3), r_b, q, check=False)
+        sole = {"left": (pl, rl), "right": (pr, rr)}
+        p = np.stack([sole[s][0] for s in LEG_ORDER])
+        r = np.stack([sole[s][1] for s in LEG_ORDER])
+        return p, r
+
     def _regen(
         self,
         i: int,
@@ -365,14 +369,13 @@ class RunningController:
         r_feet: FloatArray,
         q_d: FloatArray,
     ) -> tuple[FloatArray, bool]:
-        """Joint angles for body and feet poses (feet order :data:`FEET`); a leg out of reach
-        keeps the pattern's angles (second return value True)."""
+        """Joint angles for body and feet poses (feet in LEG_ORDER); a leg out of reach keeps
+        the pattern's angles (second return value True)."""
         q = np.empty(12)
         sat = False
         for j, side in enumerate(LEG_ORDER):
-            k = FEET.index(side)
-            pf = r_body.T @ (p_feet[k] - p_body)
-            rf = r_body.T @ r_feet[k]
+            pf = r_body.T @ (p_feet[j] - p_body)
+            rf = r_body.T @ r_feet[j]
             try:
                 if not math.isfinite(float(pf.sum()) + float(rf.sum())):
                     raise ParameterError("foot pose", "finite", (pf, rf))

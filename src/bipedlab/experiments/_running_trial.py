@@ -130,7 +130,7 @@ def run_trial(
         cmd = ctrl.step(obs)
         ts = sim.true_state()
         com.append(ts.com)
-        fz_true.append(ts.foot_fz[[1, 0]])  # right, left
+        fz_true.append(np.array(ts.foot_fz))  # LEG_ORDER (left, right), as the controller's
         rpy_true.append(ts.base_rpy[:2])
         obs = sim.step(cmd.q)
         if rec is not None:

@@ -38,6 +38,7 @@ from bipedlab.experiments._running_trial import (
     closed_loop_settings,
     run_trial,
 )
+from bipedlab.kinematics import LEG_ORDER
 from bipedlab.patterns.running import RunningPatternParams
 
 __all__ = [
@@ -77,6 +78,8 @@ _KEYS = (
     "impact_peak_N",
     "impact_peak_over_weight",
 )
+#: seed 001's names of the feet's vertical forces (i = 1 right, i = 2 left; control.distribution)
+_SEED_FZ = {"right": "f_1z", "left": "f_2z"}
 _ABLATE = ("posture_on", "lip_on", "foot_torque_on", "impact_on", "force_difference_on")
 
 
@@ -112,7 +115,7 @@ def _figures(out: Path, name: str, res: TrialResult, title: str) -> list[str]:
     ax[1].plot(t, s["lip"][:, 0], label="dx")
     ax[1].plot(t, s["lip"][:, 1], lw=1.6, label="dy")
     ax[1].set_ylabel("LIP error [m]")
-    for k, side in enumerate(("right", "left")):
+    for k, side in enumerate(LEG_ORDER):
         ax[2].plot(t, s["tau"][:, k, 0], label=f"tau_x {side}")
         ax[2].plot(t, s["tau"][:, k, 1], "--", label=f"tau_y {side}")
     ax[2].set_ylabel("foot torque [N m]")
@@ -124,8 +127,8 @@ def _figures(out: Path, name: str, res: TrialResult, title: str) -> list[str]:
     files.append(_save_fig(fig, out, f"{name}_fig11.png"))
     # Fig. 12/13: vertical forces with the pattern's phase lines, dz_a and dz_b
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    ax[0].plot(t, s["fz"][:, 0], label="f_1z (right)")
-    ax[0].plot(t, s["fz"][:, 1], label="f_2z (left)")
+    for k, side in enumerate(LEG_ORDER):  # seed 001's names: i = 1 right, i = 2 left
+        ax[0].plot(t, s["fz"][:, k], label=f"{_SEED_FZ[side]} ({side})")
     ax[0].plot(t, s["fz_d"].sum(axis=1), "k:", lw=0.8, label="designed f_z")
     for x in lines:
         ax[0].axvline(x, color="0.6", ls=":", lw=0.6)

@@ -22,6 +22,7 @@ _R, _L, _D, _F = (
     PHASE_CODES.index(p) for p in (RunPhase.RIGHT, RunPhase.LEFT, RunPhase.DOUBLE, RunPhase.FLIGHT)
 )
 _BOTH = (True, True)
+_LEFT, _RIGHT = FEET.index("left"), FEET.index("right")
 
 
 @dataclass(frozen=True)
@@ -111,10 +112,12 @@ def _designed_forces(
     for i in range(n):
         c = contact[i]
         if c.all():
-            a, b = foot_pos[i, 0, :2], foot_pos[i, 1, :2]
+            # lam: the ZMP's position from the right sole (0) to the left one (1)
+            a, b = foot_pos[i, _RIGHT, :2], foot_pos[i, _LEFT, :2]
             d = b - a
             lam = float(np.clip(np.dot(zmp[i] - a, d) / max(np.dot(d, d), 1e-12), 0, 1))
-            share = np.array([1 - lam, lam])
+            share = np.empty(2)
+            share[_RIGHT], share[_LEFT] = 1 - lam, lam
             for k in range(2):
                 f_d[i, k] = share[k] * f_tot[i]
             # residual moment about the ZMP, shared like the force
@@ -133,11 +136,11 @@ def _designed_forces(
 def _support_contact(k: int) -> tuple[bool, bool]:
     """Designed contact (FEET order) during single support ``k``."""
     f = support_foot(k)
-    return (f == FEET.index("right"), f == FEET.index("left"))
+    return (f == 0, f == 1)
 
 
 def _support_phase(k: int) -> int:
-    return _L if support_foot(k) == FEET.index("left") else _R
+    return _L if support_foot(k) == _LEFT else _R
 
 
 def running_pattern(params: RunningPatternParams | None = None) -> RunningPattern:
@@ -161,13 +164,12 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
     holds = footholds(prm, L)
     tl = _Timeline(dt)
     touchdowns: list[tuple[float, int, bool]] = []
-    left = FEET.index("left")
 
     # stand + start double support + first support (frame of the left foot at (0, +w/2))
     o_left = np.array([0.0, w / 2])
     tl.stand(o_left + st.zmp_stand, st.z_stand, nst)
     tl.add(st.double, _Placement(o_left, _D, _BOTH, nd0))
-    tl.add(st.first, _Placement(o_left, _L, (False, True), ns))
+    tl.add(st.first, _Placement(o_left, _L, _support_contact(0), ns))
     # periodic supports 1 .. n_sup-2 (the periodic gait is a right support's: mirror y on the
     # left foot), each followed by a flight / double support
     tau_s = np.arange(ns + 1) * dt
@@ -184,13 +186,13 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
 
     def add_between(k: int) -> None:
         """Phase after support k (frame of foot k)."""
-        sy = -1.0 if support_foot(k) == left else 1.0
+        sy = -1.0 if support_foot(k) == _LEFT else 1.0
         tl.add(between, _Placement(holds.supports[k], ph_b, cont_b, nn, sign_y=sy))
 
     add_between(0)
     for k in range(1, n_sup - 1):
         touchdowns.append((tl.t_now, support_foot(k), prm.running))
-        sy = -1.0 if support_foot(k) == left else 1.0
+        sy = -1.0 if support_foot(k) == _LEFT else 1.0
         place = _Placement(holds.supports[k], _support_phase(k), _support_contact(k), ns, 1.0, sy)
         tl.add(sup, place)
         add_between(k)
@@ -199,7 +201,7 @@ def running_pattern(params: RunningPatternParams | None = None) -> RunningPatter
     k = n_sup - 1
     touchdowns.append((tl.t_now, support_foot(k), prm.running))
     o = holds.supports[k]
-    sy = 1.0 if support_foot(k) == left else -1.0
+    sy = 1.0 if support_foot(k) == _LEFT else -1.0
     tl.add(
         _reversed(st.first),
         _Placement(o, _support_phase(k), _support_contact(k), ns, sign_x=-1.0, sign_y=sy),

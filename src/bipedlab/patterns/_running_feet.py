@@ -4,7 +4,7 @@ Support ``k`` (0 .. n_steps - 1) stands on the left foot for even ``k`` (the fir
 the left foot's), on the right foot for odd ``k``. A foot on the ground stays flat on its
 foothold; between two contact runs of a foot its sole moves with a quintic horizontally and a
 ``64 h s^3 (1-s)^3`` bump vertically (zero velocity and acceleration at both ends). Feet are
-indexed in the order of :data:`bipedlab.patterns._running_pattern.FEET` (right, left).
+indexed in the order of :data:`bipedlab.patterns._running_pattern.FEET` (left, right).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from bipedlab.patterns._running_pattern import FEET
 
 __all__ = ["FootMotion", "Footholds", "foot_motion", "footholds", "support_foot"]
 
-_RIGHT, _LEFT = FEET.index("right"), FEET.index("left")
+_LEFT, _RIGHT = FEET.index("left"), FEET.index("right")
 
 
 class Footholds(NamedTuple):

@@ -19,10 +19,11 @@ from bipedlab.patterns._running_params import RunningPatternParams
 
 __all__ = ["FEET", "PHASE_CODES", "RunningPattern"]
 
-#: Order of the feet in the (N, 2, ...) arrays of :class:`RunningPattern`: **right, left**
-#: (seed 001's i = 1, 2, as the running stabiliser of :mod:`bipedlab.control` takes them). The
-#: rest of bipedlab (``kinematics.LEG_ORDER``, joint angles, simulator logs) orders left, right.
-FEET: tuple[str, str] = ("right", "left")
+#: Order of the feet in the (N, 2, ...) arrays of :class:`RunningPattern`: **left, right**, the
+#: order of all of bipedlab (``kinematics.LEG_ORDER``: joint angles, simulator logs, the running
+#: stabiliser's per-foot inputs). Seed 001 numbers the feet i = 1 (right), 2 (left); that
+#: mapping is written once, in :mod:`bipedlab.control.distribution`.
+FEET: tuple[str, str] = (LEG_ORDER[0], LEG_ORDER[1])
 #: Integer code of each phase in :attr:`RunningPattern.phase`.
 PHASE_CODES: tuple[RunPhase, ...] = (
     RunPhase.RIGHT,
@@ -38,10 +39,8 @@ class RunningPattern:
 
     Foot order: every per-foot array (``contact``, ``foot_pos``, ``foot_vel``, ``f_d``,
     ``tau_d``: axis 1) and the foot index of ``touchdowns`` follow :data:`FEET` =
-    ``("right", "left")`` (seed 001's i = 1, 2, the running stabiliser's order); use
-    :meth:`foot_index` rather than a literal 0 / 1. Joint angles ``q`` follow
-    ``kinematics.LEG_ORDER`` = ``("left", "right")``: the left leg's six joints, then the
-    right's.
+    ``kinematics.LEG_ORDER`` = ``("left", "right")``, as the joint angles ``q`` do (the left
+    leg's six joints, then the right's); use :meth:`foot_index` rather than a literal 0 / 1.
 
     Attributes:
         params: the :class:`RunningPatternParams`.
@@ -190,9 +189,8 @@ class RunningPattern:
         eye = np.eye(3)
         for i in range(len(self.t)):
             rb = eye if not rpy[i].any() else rpy_to_matrix(*rpy[i])
-            for j, side in enumerate(LEG_ORDER):
-                k = FEET.index(side)
+            for j, side in enumerate(FEET):
                 q[i, 6 * j : 6 * j + 6] = leg_ik(
-                    geom, rb.T @ (self.foot_pos[i, k] - body[i]), rb.T, side
+                    geom, rb.T @ (self.foot_pos[i, j] - body[i]), rb.T, side
                 )
         return q

@@ -30,9 +30,10 @@ linear inverted pendulum horizontally); ``docs/running.md`` says why. The model:
   forces ``f_d`` and moments ``tau_d`` per foot (about the sole centre), body posture (upright)
   and angular velocity (zero), joint angles by IK.
 
-Feet arrays are ordered **right, left** (:data:`FEET`: seed 001's i = 1, 2, as in
-:mod:`bipedlab.control`); joint angles ``q`` are ordered left leg then right leg (as in
-:mod:`bipedlab.kinematics`). Never imports MuJoCo.
+Feet arrays are ordered **left, right** (:data:`FEET` = ``kinematics.LEG_ORDER``, as joint
+angles ``q``, simulator logs and the running stabiliser's inputs in :mod:`bipedlab.control`;
+seed 001's numbering i = 1 right, i = 2 left is mapped in :mod:`bipedlab.control.distribution`).
+Never imports MuJoCo.
 
 This module re-exports the running pattern's public names; the code lives in private modules,
 one idea each: ``_running_params`` (:class:`RunningPatternParams`), ``_running_com`` (the CoM
