@@ -18,6 +18,7 @@ from bipedlab.control.damping import (
     damping_step,
 )
 from bipedlab.control.distribution import (
+    SEED001_FOOT_NUMBER,
     Distribution,
     RunPhase,
     distribute_torque,
@@ -57,6 +58,7 @@ from bipedlab.control.switching import SmoothSwitch
 from bipedlab.control.twodof import TwoDofParams, TwoDofTorqueController
 
 __all__ = [
+    "SEED001_FOOT_NUMBER",
     "BodyPostureController",
     "BodyPostureParams",
     "ContactLimitReport",

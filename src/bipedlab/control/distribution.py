@@ -6,7 +6,8 @@ Feet: every per-foot array of bipedlab's running stabiliser (these functions, an
 ``kinematics.LEG_ORDER``: index 0 = left, 1 = right. Seed 001 numbers the feet differently:
 **i = 1 is the right foot, i = 2 the left foot**; its ``f_1z``, ``p_1z``, ``tau_1`` are the
 right foot's (index 1 here), ``f_2z``, ``p_2z``, ``tau_2`` the left foot's (index 0), and
-``gamma`` is the share of foot i = 1 (right). This is the one place of that mapping. Signs:
+``gamma`` is the share of foot i = 1 (right). This is the one place of that mapping
+(:data:`SEED001_FOOT_NUMBER`). Signs:
 tau_x about the midpoint of the feet is ``(w/2)(f_2z - f_1z)`` (left foot at +w/2), so a force
 difference ``2 tau_x / w`` realises ``tau_x`` (eq. (41)).
 """
@@ -22,9 +23,18 @@ from bipedlab._params import check_range
 from bipedlab._typing import FloatArray
 from bipedlab.kinematics import LEG_ORDER
 
-__all__ = ["Distribution", "RunPhase", "distribute_torque", "foot_elevation", "trim"]
+__all__ = [
+    "SEED001_FOOT_NUMBER",
+    "Distribution",
+    "RunPhase",
+    "distribute_torque",
+    "foot_elevation",
+    "trim",
+]
 
-#: indices of seed 001's feet i = 2 (left) and i = 1 (right) in the per-foot arrays (LEG_ORDER)
+#: seed 001's number i of each foot (its ``f_iz``, ``p_iz``, ``tau_i``); not an array order
+SEED001_FOOT_NUMBER: dict[str, int] = {"right": 1, "left": 2}
+#: indices of the feet in the per-foot arrays (LEG_ORDER)
 _LEFT, _RIGHT = LEG_ORDER.index("left"), LEG_ORDER.index("right")
 
 

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab.control.distribution import SEED001_FOOT_NUMBER
 from bipedlab.controllers import build_pattern, leg_stiffness
 from bipedlab.experiments._running_realism import RunningRealism, pattern_model, sim_robot
 from bipedlab.experiments._running_trial import (
@@ -78,8 +79,6 @@ _KEYS = (
     "impact_peak_N",
     "impact_peak_over_weight",
 )
-#: seed 001's names of the feet's vertical forces (i = 1 right, i = 2 left; control.distribution)
-_SEED_FZ = {"right": "f_1z", "left": "f_2z"}
 _ABLATE = ("posture_on", "lip_on", "foot_torque_on", "impact_on", "force_difference_on")
 
 
@@ -127,8 +126,8 @@ def _figures(out: Path, name: str, res: TrialResult, title: str) -> list[str]:
     files.append(_save_fig(fig, out, f"{name}_fig11.png"))
     # Fig. 12/13: vertical forces with the pattern's phase lines, dz_a and dz_b
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    for k, side in enumerate(LEG_ORDER):  # seed 001's names: i = 1 right, i = 2 left
-        ax[0].plot(t, s["fz"][:, k], label=f"{_SEED_FZ[side]} ({side})")
+    for k, side in enumerate(LEG_ORDER):  # labelled with seed 001's names f_1z, f_2z
+        ax[0].plot(t, s["fz"][:, k], label=f"f_{SEED001_FOOT_NUMBER[side]}z ({side})")
     ax[0].plot(t, s["fz_d"].sum(axis=1), "k:", lw=0.8, label="designed f_z")
     for x in lines:
         ax[0].axvline(x, color="0.6", ls=":", lw=0.6)

@@ -104,7 +104,7 @@ def foot_phases(plan: FootstepPlan, t: np.ndarray) -> dict[str, np.ndarray]:
         if plan.t_contact > 0:
             contact[f.side] |= (t >= f.t_touchdown) & (t < f.t_touchdown + plan.t_contact)
     out = {}
-    for side, other in (("left", "right"), ("right", "left")):
+    for side, other in zip(SIDES, SIDES[::-1], strict=True):
         ph = np.full(len(t), int(FootPhase.DOUBLE_SUPPORT), np.int8)
         ph[swinging[other]] = FootPhase.SUPPORT
         ph[contact[side]] = FootPhase.CONTACT

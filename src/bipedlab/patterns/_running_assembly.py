@@ -112,7 +112,8 @@ def _designed_forces(
     for i in range(n):
         c = contact[i]
         if c.all():
-            # lam: the ZMP's position from the right sole (0) to the left one (1)
+            # lam: the ZMP's position from the right sole (0) to the left one (1), the split's
+            # arithmetic as it was designed (bit-identical patterns)
             a, b = foot_pos[i, _RIGHT, :2], foot_pos[i, _LEFT, :2]
             d = b - a
             lam = float(np.clip(np.dot(zmp[i] - a, d) / max(np.dot(d, d), 1e-12), 0, 1))

@@ -21,8 +21,8 @@ __all__ = ["FEET", "PHASE_CODES", "RunningPattern"]
 
 #: Order of the feet in the (N, 2, ...) arrays of :class:`RunningPattern`: **left, right**, the
 #: order of all of bipedlab (``kinematics.LEG_ORDER``: joint angles, simulator logs, the running
-#: stabiliser's per-foot inputs). Seed 001 numbers the feet i = 1 (right), 2 (left); that
-#: mapping is written once, in :mod:`bipedlab.control.distribution`.
+#: stabiliser's per-foot inputs). Seed 001's numbering of the feet (i = 1, 2) is mapped onto
+#: it in :mod:`bipedlab.control.distribution`, nowhere else.
 FEET: tuple[str, str] = (LEG_ORDER[0], LEG_ORDER[1])
 #: Integer code of each phase in :attr:`RunningPattern.phase`.
 PHASE_CODES: tuple[RunPhase, ...] = (

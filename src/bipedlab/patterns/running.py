@@ -32,7 +32,7 @@ linear inverted pendulum horizontally); ``docs/running.md`` says why. The model:
 
 Feet arrays are ordered **left, right** (:data:`FEET` = ``kinematics.LEG_ORDER``, as joint
 angles ``q``, simulator logs and the running stabiliser's inputs in :mod:`bipedlab.control`;
-seed 001's numbering i = 1 right, i = 2 left is mapped in :mod:`bipedlab.control.distribution`).
+seed 001's numbering of the feet is mapped in :mod:`bipedlab.control.distribution`).
 Never imports MuJoCo.
 
 This module re-exports the running pattern's public names; the code lives in private modules,
