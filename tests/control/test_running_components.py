@@ -127,6 +127,24 @@ def test_distribution_single_double_trim_gamma():
     assert trim(5.0, -1.0, 1.0) == 1.0 and trim(-5.0, -1.0, 1.0) == -1.0
 
 
+def test_distribution_is_mirror_symmetric_in_the_feet_order():
+    # Mirroring the robot in the sagittal plane swaps the feet (rows (left, right)) and the sign
+    # of tau_x: the references must swap rows with tau_x negated, gamma -> 1 - gamma and
+    # Delta f_z^s -> -Delta f_z^s (seed 001's i = 1 right, i = 2 left, whichever row is which).
+    fd = np.array([[0, 0, 120.0], [0, 0, 180.0]])
+    mirror = np.array([[-1.0, 1.0], [-1.0, 1.0]])
+    for tx, ty in ((6.0, 4.0), (-3.0, 1.5), (60.0, -2.0)):
+        d = distribute_torque(RunPhase.DOUBLE, [tx, ty], fd, 0.12)
+        m = distribute_torque(RunPhase.DOUBLE, [-tx, ty], fd[::-1], 0.12)
+        # 1e-12 N m / N: a few roundings of values <= 1e3
+        np.testing.assert_allclose(m.tau_s, (d.tau_s * mirror)[::-1], atol=1e-12)
+        assert m.gamma == pytest.approx(1.0 - d.gamma, abs=1e-12)
+        assert m.df_z_s == pytest.approx(-d.df_z_s, abs=1e-12)
+    r = distribute_torque(RunPhase.RIGHT, [5.0, 3.0], fd, 0.12)
+    lf = distribute_torque(RunPhase.LEFT, [5.0, 3.0], fd[::-1], 0.12)
+    assert r.tau_s[::-1].tolist() == lf.tau_s.tolist() and r.gamma == 1.0 - lf.gamma
+
+
 def test_foot_elevation_eq_34_35():
     # (left, right): the right foot (i = 1) rises by dz_b / 2, the left (i = 2) sinks by it
     np.testing.assert_allclose(foot_elevation([0.0, 0.0], 0.002, 0.004), [0.0, 0.004])

@@ -308,10 +308,7 @@ class RunningController:
         """Sole positions (2, 3) [m] and orientations (2, 3, 3) relative to the body origin for
         body attitude ``r_b`` and joint angles ``q``, feet in LEG_ORDER (left, right)."""
         pl, rl, pr, rr = feet_fk(self.robot.leg, np.zeros(3), r_b, q, check=False)
-        sole = {"left": (pl, rl), "right": (pr, rr)}
-        p = np.stack([sole[s][0] for s in LEG_ORDER])
-        r = np.stack([sole[s][1] for s in LEG_ORDER])
-        return p, r
+        return np.stack([pl, pr]), np.stack([rl, rr])  # feet_fk returns LEG_ORDER's order
 
     def _regen(
         self,
