@@ -119,8 +119,8 @@ class RunningStabilizerParams:
 @dataclass
 class RunningInputs:
     """One tick's inputs. Feet rows in ``kinematics.LEG_ORDER``: index 0 = left, 1 = right (seed
-    001's numbering of the feet: :mod:`bipedlab.control.distribution`); all positions in the base frame with
-    p_B^in at the origin (seed 001 eqs. (1)-(2)).
+    001's numbering of the feet: :mod:`bipedlab.control.distribution`); all positions in the
+    base frame with p_B^in at the origin (seed 001 eqs. (1)-(2)).
 
     Fields:
         phase: pattern phase.
