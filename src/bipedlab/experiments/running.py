@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedlab.control.distribution import SEED001_FOOT_NUMBER
 from bipedlab.controllers import build_pattern, leg_stiffness
 from bipedlab.experiments._running_realism import RunningRealism, pattern_model, sim_robot
 from bipedlab.experiments._running_trial import (
@@ -38,6 +39,7 @@ from bipedlab.experiments._running_trial import (
     closed_loop_settings,
     run_trial,
 )
+from bipedlab.kinematics import LEG_ORDER
 from bipedlab.patterns.running import RunningPatternParams
 
 __all__ = [
@@ -112,7 +114,7 @@ def _figures(out: Path, name: str, res: TrialResult, title: str) -> list[str]:
     ax[1].plot(t, s["lip"][:, 0], label="dx")
     ax[1].plot(t, s["lip"][:, 1], lw=1.6, label="dy")
     ax[1].set_ylabel("LIP error [m]")
-    for k, side in enumerate(("right", "left")):
+    for k, side in enumerate(LEG_ORDER):
         ax[2].plot(t, s["tau"][:, k, 0], label=f"tau_x {side}")
         ax[2].plot(t, s["tau"][:, k, 1], "--", label=f"tau_y {side}")
     ax[2].set_ylabel("foot torque [N m]")
@@ -124,8 +126,8 @@ def _figures(out: Path, name: str, res: TrialResult, title: str) -> list[str]:
     files.append(_save_fig(fig, out, f"{name}_fig11.png"))
     # Fig. 12/13: vertical forces with the pattern's phase lines, dz_a and dz_b
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    ax[0].plot(t, s["fz"][:, 0], label="f_1z (right)")
-    ax[0].plot(t, s["fz"][:, 1], label="f_2z (left)")
+    for k, side in enumerate(LEG_ORDER):  # labelled with seed 001's names f_1z, f_2z
+        ax[0].plot(t, s["fz"][:, k], label=f"f_{SEED001_FOOT_NUMBER[side]}z ({side})")
     ax[0].plot(t, s["fz_d"].sum(axis=1), "k:", lw=0.8, label="designed f_z")
     for x in lines:
         ax[0].axvline(x, color="0.6", ls=":", lw=0.6)
