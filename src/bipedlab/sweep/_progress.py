@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import sys
+import time
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
@@ -94,15 +95,25 @@ class SweepSummary:
         )
 
 
+#: Seconds between two plain progress lines when stderr is not a terminal (a log file, a pipe).
+PLAIN_EVERY_S = 15.0
+
+
 class Progress:
-    """A tqdm progress bar counting finished tasks, with the failed/fell counts as postfix.
+    """Progress of a sweep on stderr, counting finished tasks with the failed/fell counts.
+
+    On a terminal it is a tqdm bar (rate, ETA). Elsewhere (a log file, a pipe, CI) a bar would be
+    one ever-growing line of carriage returns, so it writes a plain line
+    ``name: done/total tasks (pct %), fell F, failed E, elapsed`` at most every
+    :data:`PLAIN_EVERY_S` seconds and none at the end (the summary line follows).
 
     Args:
         total: Tasks in the sweep.
         initial: Tasks already finished (skipped); rate and ETA count only this run's tasks.
         desc: Label (the sweep name).
-        enabled: Draw the bar at all.
-        stream: Where to draw it (stderr).
+        enabled: Show progress at all.
+        stream: Where to write (stderr).
+        clock: Seconds (for tests; default ``time.monotonic``).
     """
 
     def __init__(
@@ -113,12 +124,20 @@ class Progress:
         desc: str = "sweep",
         enabled: bool = True,
         stream: TextIO | None = None,
+        clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.enabled = enabled
         self.stream = stream or sys.stderr
         self.counts: Counter[str] = Counter()
+        self.total = total
+        self.finished = initial
+        self.desc = desc
+        self.clock = clock
+        self.t0 = clock()
+        self._last_line = self.t0
         self._bar = None
-        if enabled:
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        if enabled and self.tty:
             from tqdm import tqdm
 
             self._bar = tqdm(
@@ -133,20 +152,30 @@ class Progress:
             )
 
     def update(self, rows: Iterable[dict[str, Any]]) -> None:
-        """Count finished rows and advance the bar."""
+        """Count finished rows and advance the bar (or write a plain line when one is due)."""
         n = 0
         for r in rows:
             self.counts[r["status"]] += 1
             n += 1
-        if self._bar is not None and n:
-            self._bar.set_postfix(
-                {
-                    "fell": self.counts["fell"],
-                    "failed": self.counts["error"] + self.counts["timeout"],
-                },
-                refresh=False,
-            )
+        if not n:
+            return
+        self.finished += n
+        fell = self.counts["fell"]
+        failed = self.counts["error"] + self.counts["timeout"]
+        if self._bar is not None:
+            self._bar.set_postfix({"fell": fell, "failed": failed}, refresh=False)
             self._bar.update(n)
+        elif self.enabled:
+            now = self.clock()
+            if now - self._last_line >= PLAIN_EVERY_S:
+                self._last_line = now
+                pct = 100.0 * self.finished / self.total if self.total else 100.0
+                print(
+                    f"{self.desc}: {self.finished}/{self.total} tasks ({pct:.0f} %), "
+                    f"fell {fell}, failed {failed}, {now - self.t0:.0f} s",
+                    file=self.stream,
+                    flush=True,
+                )
 
     def close(self, summary: SweepSummary | None = None) -> None:
         """Close the bar and print the summary line (when enabled)."""
