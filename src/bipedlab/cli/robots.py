@@ -20,11 +20,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="measure a robot's plant: joint steps and bandwidth, body vertical mode, leg "
         "stiffness, sole drops, friction",
     )
-    c.add_argument("robot", help="robot name (see `bipedlab robots`)")
+    c.add_argument("robot", help="robot name (see `bipedlab robots`) or a robot file ROBOT.toml")
     c.add_argument(
         "--drive",
         default="ideal",
-        help="joint drives: ideal (default; rigid contact) or geared (compliant contact)",
+        help="joint drives: ideal (default; rigid contact) or geared (compliant contact); "
+        "a robot file: ideal only (its MJCF's actuators and contacts)",
     )
     c.add_argument(
         "--out",
@@ -55,13 +56,26 @@ def _run(args: argparse.Namespace) -> int:
 def _characterise(args: argparse.Namespace) -> int:
     import os
 
+    from bipedlab._errors import ParameterError
     from bipedlab.robots import get_robot
     from bipedlab.robots._drives import check_drive
+    from bipedlab.sim._user_sim import is_robot_file
     from bipedlab.sim.characterise import characterise, write_figures
 
-    get_robot(args.robot)  # unknown robot: one line, exit 2
-    check_drive(args.drive)
-    res = characterise(args.robot, drive=args.drive)
+    robot = args.robot
+    if is_robot_file(robot):
+        from bipedlab.robots._user_robot import load_user_robot
+
+        check_drive(args.drive)
+        if args.drive != "ideal":
+            raise ParameterError(
+                "--drive", "ideal for a robot file (its MJCF's actuators)", args.drive
+            )
+        robot = load_user_robot(robot)  # a bad file: its problems, exit 2
+    else:
+        get_robot(robot)  # unknown robot: one line, exit 2
+        check_drive(args.drive)
+    res = characterise(robot, drive=args.drive)
     out = {k: v for k, v in res.items() if not k.startswith("_")}
     if args.out:
         os.makedirs(args.out, exist_ok=True)

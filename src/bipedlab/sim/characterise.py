@@ -46,16 +46,109 @@ TURN_RATE = 0.1
 BOUNCE_CLEARANCE = 1e-5
 
 
+@dataclass(frozen=True)
+class _Sole:
+    """A lone sole model: ``z_off`` is its body origin's height above the sole plane [m],
+    ``mu`` the sole/floor friction coefficient [-], ``r`` the sole's corner radius [m]."""
+
+    m: mujoco.MjModel
+    d: mujoco.MjData
+    z_off: float
+    mu: float
+    r: float
+
+
+def _is_user(robot: object) -> bool:
+    from bipedlab.sim._user_sim import is_robot_file
+
+    return is_robot_file(robot)
+
+
+def _user(robot: object):  # noqa: ANN202
+    from bipedlab.robots._user_robot import UserRobot, load_user_robot
+
+    return robot if isinstance(robot, UserRobot) else load_user_robot(robot)
+
+
+def _fmt(v: np.ndarray) -> str:
+    return " ".join(repr(float(x)) for x in v)
+
+
+def _user_sole_xml(user, mass: float | None, friction: float | None) -> tuple[str, float, float]:  # noqa: ANN001
+    """MJCF of the left sole of a user robot: its box geoms (size, pose in the sole frame,
+    friction, solref, solimp, condim as compiled from the user's MJCF) on one free body of the
+    robot's mass, over the MJCF's floor plane, with the MJCF's step, integrator and friction
+    cone. Returns the XML, the contact friction coefficient (MuJoCo's default: the larger of
+    the sole's and the floor's sliding friction) and the sole's corner radius [m]."""
+    um = mujoco.MjModel.from_xml_path(str(user.mjcf_path))
+    lg = user.leg("left")
+    G = mujoco.mjtObj.mjOBJ_GEOM
+    floor = next(g for g in range(um.ngeom) if um.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE)
+    Rs = np.zeros(9)
+    mujoco.mju_quat2Mat(Rs, np.array(lg.sole_quat))
+    Rs = Rs.reshape(3, 3)
+    qinv = np.zeros(4)
+    mujoco.mju_negQuat(qinv, np.array(lg.sole_quat))
+    geoms = []
+    mu = 0.0
+    for name in lg.sole_geoms:
+        g = mujoco.mj_name2id(um, G, name)
+        pos = Rs.T @ (um.geom_pos[g] - np.array(lg.sole_pos))
+        quat = np.zeros(4)
+        mujoco.mju_mulQuat(quat, qinv, um.geom_quat[g])
+        fr = um.geom_friction[g].copy()
+        if friction is not None:
+            fr[0] = float(friction)
+        mu = max(mu, float(fr[0]), float(um.geom_friction[floor][0]) if friction is None else 0.0)
+        geoms.append(
+            f'<geom type="box" size="{_fmt(um.geom_size[g])}" pos="{_fmt(pos)}" '
+            f'quat="{_fmt(quat)}" friction="{_fmt(fr)}" solref="{_fmt(um.geom_solref[g])}" '
+            f'solimp="{_fmt(um.geom_solimp[g])}" condim="{int(um.geom_condim[g])}" '
+            f'margin="{float(um.geom_margin[g])!r}" mass="0"/>'
+        )
+    ffr = um.geom_friction[floor].copy()
+    if friction is not None:
+        ffr[0] = float(friction)
+    mass_ = user.mass if mass is None else float(mass)
+    s = lg.sole
+    ix = mass_ * (s.width**2 + s.thickness**2) / 12
+    iy = mass_ * (s.length**2 + s.thickness**2) / 12
+    iz = mass_ * (s.length**2 + s.width**2) / 12
+    cone = "pyramidal" if int(um.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL) else "elliptic"
+    integ = {0: "Euler", 1: "RK4", 2: "implicit", 3: "implicitfast"}[int(um.opt.integrator)]
+    xml = f"""<mujoco model="sole">
+  <option timestep="{float(um.opt.timestep)!r}" integrator="{integ}" cone="{cone}"
+          impratio="{float(um.opt.impratio)!r}"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="10 10 0.05" friction="{_fmt(ffr)}"
+          solref="{_fmt(um.geom_solref[floor])}" solimp="{_fmt(um.geom_solimp[floor])}"
+          condim="{int(um.geom_condim[floor])}"/>
+    <body name="sole" pos="0 0 0.1">
+      <freejoint/>
+      <inertial pos="{s.x_offset!r} {s.y_offset!r} {s.thickness / 2!r}" mass="{mass_!r}"
+                diaginertia="{ix!r} {iy!r} {iz!r}"/>
+      {"".join(geoms)}
+    </body>
+  </worldbody>
+</mujoco>"""
+    return xml, mu, float(np.hypot(s.length / 2, s.width / 2))
+
+
 def _sole_model(
     robot: str | RobotDescription, contact: str, mass: float | None, friction: float | None
-) -> tuple[RobotDescription, mujoco.MjModel, mujoco.MjData]:
+) -> _Sole:
     import dataclasses
 
+    if _is_user(robot):
+        xml, mu, r = _user_sole_xml(_user(robot), mass, friction)
+        m = mujoco.MjModel.from_xml_string(xml)
+        return _Sole(m, mujoco.MjData(m), 0.0, mu, r)
     desc = get_robot(robot)
     if friction is not None:
         desc = dataclasses.replace(desc, friction=float(friction))
     m = mujoco.MjModel.from_xml_string(build_sole_mjcf(desc, mass=mass, contact=contact))
-    return desc, m, mujoco.MjData(m)
+    r = float(np.hypot(desc.sole.length / 2, desc.sole.width / 2))
+    return _Sole(m, mujoco.MjData(m), desc.sole.thickness / 2, desc.friction, r)
 
 
 def _normal_and_tangential(m: mujoco.MjModel, d: mujoco.MjData) -> tuple[float, np.ndarray]:
@@ -127,8 +220,8 @@ def sole_drop(
         :class:`DropResult`.
     """
     check_range("height", height, 0.0, 0.5, lo_open=True, unit="m")
-    desc, m, d = _sole_model(robot, contact, mass, None)
-    half = desc.sole.thickness / 2
+    sole = _sole_model(robot, contact, mass, None)
+    m, d, half = sole.m, sole.d, sole.z_off
     d.qpos[2] = height + half
     mujoco.mj_forward(m, d)
     mass_ = float(m.body_mass[1])
@@ -219,17 +312,18 @@ def slip_onset(
         mass: mass the sole carries [kg] (default the robot's mass).
     """
     check_range("rate", rate, 0.0, 10.0, lo_open=True, unit="1/s")
-    desc, m, d = _sole_model(robot, contact, mass, friction)
-    _settle(m, d, desc.sole.thickness / 2, 0.2)
+    sole = _sole_model(robot, contact, mass, friction)
+    m, d = sole.m, sole.d
+    _settle(m, d, sole.z_off, 0.2)
     w = float(m.body_mass[1]) * _G
     t0 = d.time
-    limit = 3.0 * desc.friction / rate + 1.0
+    limit = 3.0 * sole.mu / rate + 1.0
     while d.time - t0 < limit:
         d.xfrc_applied[1, 1] = rate * (d.time - t0) * w
         mujoco.mj_step(m, d)
         if abs(d.qvel[1]) > SLIP_SPEED:
             return float(d.xfrc_applied[1, 1] / w)
-    raise ParameterError("friction", f"a sole that slips below {3 * desc.friction:g} x N", 0)
+    raise ParameterError("friction", f"a sole that slips below {3 * sole.mu:g} x N", 0)
 
 
 def torsional_limit(
@@ -252,11 +346,11 @@ def torsional_limit(
             sole's corner radius).
         mass: mass the sole carries [kg] (default the robot's mass).
     """
-    desc, m, d = _sole_model(robot, contact, mass, friction)
-    _settle(m, d, desc.sole.thickness / 2, 0.2)
+    sole = _sole_model(robot, contact, mass, friction)
+    m, d = sole.m, sole.d
+    _settle(m, d, sole.z_off, 0.2)
     w = float(m.body_mass[1]) * _G
-    r = float(np.hypot(desc.sole.length / 2, desc.sole.width / 2))
-    scale = desc.friction * w * r
+    scale = sole.mu * w * sole.r
     rate = 0.2 * scale if rate is None else float(rate)
     t0 = d.time
     while d.time - t0 < 3.0 * scale / rate + 1.0:
@@ -344,10 +438,13 @@ def joint_step(
     """
     from bipedlab.robots._drives import check_drive
 
-    desc = get_robot(robot)
     check_drive(drive)
     if joint not in JOINT_TYPES:
         raise ParameterError("joint", f"one of {list(JOINT_TYPES)}", joint)
+    if _is_user(robot):
+        _check_user_drive(drive)
+        return _user_joint_step(_user(robot), joint, amplitude, duration)
+    desc = get_robot(robot)
     model, kinds = _fixed_base_model(desc, drive)
     d = mujoco.MjData(model)
     names = desc.joint_names
@@ -380,8 +477,52 @@ def joint_step(
                     mujoco.mj_step(model, d)
                     t[k], q[k] = d.time, d.qpos[qadr[idx]]
                     k += 1
+    return _step_result(joint, drive, amplitude, t, q, q0[idx], n)
+
+
+def _check_user_drive(drive: str) -> None:
+    if drive != "ideal":
+        raise ParameterError("drive", "'ideal' for a robot file (its MJCF's actuators)", drive)
+
+
+def _user_joint_step(user, joint: str, amplitude: float, duration: float) -> StepResponse:  # noqa: ANN001
+    """:func:`joint_step` of a user robot: its MJCF with the base's joints deleted and the base
+    put 1 m above the floor, upright; every leg joint at the model's zero (straight legs),
+    references through the joint map (``ctrl = gear * sign * q``), held joints at their
+    standing angle."""
+    spec = mujoco.MjSpec.from_file(str(user.mjcf_path))
+    b = spec.body(user.base)
+    for j in list(b.joints):
+        spec.delete(j)
+    for k in list(spec.keys):
+        spec.delete(k)
+    b.pos = [0.0, 0.0, 1.0]
+    b.quat = [1.0, 0.0, 0.0, 0.0]
+    model = spec.compile()
+    d = mujoco.MjData(model)
+    J, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR
+    jt = user.leg("left").joints[JOINT_TYPES.index(joint)]
+    for name, act in user.held_joints:
+        a = mujoco.mj_name2id(model, A, act)
+        v = user.standing_qpos[name]
+        d.qpos[model.jnt_qposadr[mujoco.mj_name2id(model, J, name)]] = v
+        d.ctrl[a] = model.actuator_gear[a, 0] * v
+    qadr = model.jnt_qposadr[mujoco.mj_name2id(model, J, jt.joint)]
+    a = mujoco.mj_name2id(model, A, jt.actuator)
+    d.ctrl[a] = model.actuator_gear[a, 0] * jt.sign * amplitude
+    n = int(round(duration / model.opt.timestep))
+    t, q = np.zeros(n), np.zeros(n)
+    for k in range(n):
+        mujoco.mj_step(model, d)
+        t[k], q[k] = d.time, jt.sign * d.qpos[qadr]
+    return _step_result(joint, "ideal", amplitude, t, q, 0.0, n)
+
+
+def _step_result(
+    joint: str, drive: str, amplitude: float, t: np.ndarray, q: np.ndarray, q0: float, n: int
+) -> StepResponse:
     t = np.concatenate([[0.0], t])
-    q = np.concatenate([[0.0], q]) - q0[idx]
+    q = np.concatenate([[0.0], q]) - q0
     final = q[-max(1, n // 10) :].mean()
     y = q / final if abs(final) > 1e-12 else q * np.nan
     try:
@@ -459,6 +600,18 @@ def _halfcycle_damping_ratio(z: np.ndarray) -> float:
     return dec / math.sqrt(math.pi**2 + dec * dec)
 
 
+def _standing_sim(robot: object, drive: str):  # noqa: ANN202
+    """The noise-free simulator of ``robot`` (a :class:`UserSimulator` for a robot file)."""
+    from bipedlab.sim._simulator import SimOptions, Simulator
+
+    if _is_user(robot):
+        from bipedlab.sim._user_sim import UserSimulator
+
+        _check_user_drive(drive)
+        return UserSimulator(robot, SimOptions(noise=False))
+    return Simulator(robot, SimOptions(noise=False, drive=drive))
+
+
 def body_vertical_response(
     robot: str | RobotDescription,
     *,
@@ -477,10 +630,8 @@ def body_vertical_response(
         delta_v: speed the kick would give the whole robot [m/s], > 0.
         duration: recorded time after the kick [s].
     """
-    from bipedlab.sim._simulator import SimOptions, Simulator
-
     check_range("delta_v", delta_v, 0.0, 1.0, lo_open=True, unit="m/s")
-    sim = Simulator(robot, SimOptions(noise=False, drive=drive))
+    sim = _standing_sim(robot, drive)
     sim.reset(settle_s=1.0)
     q = sim.robot.standing_joint_angles()
     z0 = sim.true_state().base_pos[2]
@@ -510,10 +661,8 @@ def leg_stiffness(
         drive: ``"ideal"`` or ``"geared"``.
         load: extra force / weight [-], in (0, 1].
     """
-    from bipedlab.sim._simulator import SimOptions, Simulator
-
     check_range("load", load, 0.0, 1.0, lo_open=True)
-    sim = Simulator(robot, SimOptions(noise=False, drive=drive))
+    sim = _standing_sim(robot, drive)
     sim.reset(settle_s=1.0)
     q = sim.robot.standing_joint_angles()
     z0 = sim.true_state().base_pos[2]
@@ -536,13 +685,32 @@ def characterise(robot: str | RobotDescription, *, drive: str = "ideal") -> dict
 
     The contact model follows the drive (``rigid`` with ``ideal``, ``compliant`` with
     ``geared``), as in :class:`~bipedlab.sim.SimOptions`.
+
+    ``robot`` may be a robot file (``ROBOT.toml`` path or a loaded
+    :class:`~bipedlab.robots._user_robot.UserRobot`): ideal drive only (its MJCF's actuators),
+    contact ``"mjcf"`` (the MJCF's own contact parameters). The joint steps run on its MJCF with
+    the base's joints deleted (left leg, bipedlab's joint signs, 3 s each); the body mode and
+    the leg stiffness on :class:`~bipedlab.sim.UserSimulator`; the drops, slip and torsion on
+    the left sole's box geoms alone (:func:`_user_sole_xml`) over the MJCF's floor.
+    ``friction_mu`` is then the MJCF's sole/floor coefficient (the larger of the two).
     """
     from bipedlab.robots._drives import check_drive
 
     check_drive(drive)
-    desc = get_robot(robot)
-    contact = "rigid" if drive == "ideal" else "compliant"
-    steps = {j: joint_step(desc, j, drive=drive) for j in JOINT_TYPES}
+    if _is_user(robot):
+        _check_user_drive(drive)
+        desc = _user(robot)
+        name, mu, mass = desc.name, _sole_model(desc, "rigid", None, None).mu, desc.mass
+        contact = "mjcf"
+    else:
+        desc = get_robot(robot)
+        name, mu, mass = desc.name, desc.friction, desc.mass
+        contact = "rigid" if drive == "ideal" else "compliant"
+    # a user MJCF's servos may be lightly damped (the test robot's hip swings at ~3 Hz with
+    # kv 3 N m s/rad): 3 s lets the step settle, so that its final value and bandwidth mean
+    # something (0.5 s left the byo robot's hip ringing and read 0.7 Hz instead of 4.8 Hz)
+    dur = 3.0 if contact == "mjcf" else 0.5
+    steps = {j: joint_step(desc, j, drive=drive, duration=dur) for j in JOINT_TYPES}
     body = body_vertical_response(desc, drive=drive)
     drops = {h: sole_drop(desc, h, contact=contact) for h in DROP_HEIGHTS}
 
@@ -550,10 +718,10 @@ def characterise(robot: str | RobotDescription, *, drive: str = "ideal") -> dict
         return f"{1000 * h:g}mm"
 
     out = {
-        "robot": desc.name,
+        "robot": name,
         "drive": drive,
         "contact": contact,
-        "friction_mu": desc.friction,
+        "friction_mu": mu,
         "joint_bandwidth_hz": {j: round(s.bandwidth_hz, 3) for j, s in steps.items()},
         "joint_rise_time_s": {j: round(s.rise_time_s, 5) for j, s in steps.items()},
         "joint_overshoot": {j: round(s.overshoot, 4) for j, s in steps.items()},
@@ -565,7 +733,7 @@ def characterise(robot: str | RobotDescription, *, drive: str = "ideal") -> dict
         "drop_restitution": {key(h): round(r.restitution, 4) for h, r in drops.items()},
         "drop_peak_force_N": {key(h): round(r.peak_force_N, 2) for h, r in drops.items()},
         "drop_peak_force_per_weight": {
-            key(h): round(r.peak_force_N / (desc.mass * _G), 3) for h, r in drops.items()
+            key(h): round(r.peak_force_N / (mass * _G), 3) for h, r in drops.items()
         },
         "drop_bounces": {key(h): r.bounces for h, r in drops.items()},
         "friction_slip_ratio": round(slip_onset(desc, contact=contact), 4),
