@@ -40,6 +40,7 @@ class TrialResult:
         mass_kg: Simulated robot mass [kg].
         events: The landing events (per foot) used for the metrics.
         video_path: The MP4 written, if any.
+        robot: The robot description the trial simulated.
     """
 
     scenario: LandingScenario
@@ -50,6 +51,7 @@ class TrialResult:
     mass_kg: float
     events: list
     video_path: Path | None = None
+    robot: Any = None
 
 
 def _damping_params(sc: LandingScenario, mass: float) -> DampingLandingParams:
@@ -132,40 +134,120 @@ def trial_metrics(
     return m, events
 
 
-def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> TrialResult:
-    """Run one scenario in closed loop and measure it (a fall is a status, not an error).
+def _user_popc(sc: LandingScenario, desc: Any, plan: Any, com_h: float, mass: float) -> Any:
+    """PO/PC parameters of a user robot: :meth:`PoPcParams.from_paper`'s rules with the robot's
+    numbers (its mass, leg mass, sole half-width, the plan's foot separation, the pattern's CoM
+    height, the hip offset as hip-to-support distance; min force 2 % of its weight)."""
+    from bipedlab.control import PoPcParams
+    from bipedlab.control.passivity import recovery_gains, stable_boundary
 
-    Args:
-        sc: The scenario.
-        video_path: Write an MP4 here if an OpenGL backend works (skipped silently otherwise).
-    """
-    from bipedlab.sim import SimOptions, Simulator, run_closed_loop
+    if sc.popc is not None:
+        return sc.popc
+    dt = sc.control_period_s
+    leg_mass = float(sum(desc.link_mass[0]))
+    dz_max, dz_rate = stable_boundary(
+        mass_kg=mass,
+        leg_mass_kg=leg_mass,
+        sole_half_width_m=desc.sole.width / 2,
+        foot_separation_m=plan.step_width,
+        com_height_m=com_h,
+        hip_to_support_m=desc.leg.hip_offset_y,
+        dt=dt,
+    )
+    k, d = recovery_gains(0.05, dt)
+    return PoPcParams(
+        dt=dt,
+        dz_pc_max_m=dz_max,
+        dz_pc_rate_max_m=dz_rate,
+        min_force_N=0.02 * mass * G,
+        recovery_K=k,
+        recovery_D=d,
+    )
 
-    base = get_robot("hansaram7")
-    desc = dataclasses.replace(base, noise=dataclasses.replace(base.noise, fsr=sc.fsr_noise_N))
-    sim = Simulator(
-        desc,
+
+def _build(sc: LandingScenario, robot: Any) -> tuple[Any, Any, Any, Any, Any]:
+    """Simulator, description, footstep plan, swing profile and PO/PC parameters."""
+    from bipedlab.sim import SimOptions, Simulator
+
+    swing = SwingProfile.from_seed000()
+    plan = sc.plan()
+    if robot is None:
+        base = get_robot("hansaram7")
+        desc = dataclasses.replace(base, noise=dataclasses.replace(base.noise, fsr=sc.fsr_noise_N))
+        sim = Simulator(
+            desc,
+            SimOptions(
+                noise=sc.noise,
+                seed=sc.seed,
+                servo_delay_s=sc.servo_delay_s,
+                control_period=sc.control_period_s,
+                drive="ideal",  # pinned until the landing experiment is rerun on "geared"
+            ),
+        )
+        return sim, desc, plan, swing, sc.popc
+    from bipedlab.sim import UserSimulator
+
+    sim = UserSimulator(
+        robot,
         SimOptions(
             noise=sc.noise,
             seed=sc.seed,
             servo_delay_s=sc.servo_delay_s,
             control_period=sc.control_period_s,
-            drive="ideal",  # pinned until the landing experiment is rerun on "geared" (issue 11)
         ),
     )
+    from bipedlab.sim._walk import gait_for
+
+    desc = sim.robot
+    # docs/robot_files.md, "The landing experiment": the generic gait of ``bipedlab walk``
+    # (lengths scale with the leg, times with the pendulum), walked speed_factor times faster
+    plan, swing = gait_for(desc, sc.n_steps)
+    f = sc.speed_factor
+    if f != 1.0:
+        plan = dataclasses.replace(
+            plan,
+            t_single=plan.t_single / f,
+            t_double=plan.t_double / f,
+            t_contact=min(plan.t_contact, plan.t_double / f),
+        )
+    popc = _user_popc(sc, desc, plan, pattern_com_height(desc), sim.mass)
+    return sim, desc, plan, swing, popc
+
+
+def run_trial(
+    sc: LandingScenario, *, video_path: str | Path | None = None, robot: Any = None
+) -> TrialResult:
+    """Run one scenario in closed loop and measure it (a fall is a status, not an error).
+
+    Args:
+        sc: The scenario.
+        video_path: Write an MP4 here if an OpenGL backend works (skipped silently otherwise).
+        robot: ``None`` for seed 000's hansaram7, or a robot file (path or loaded
+            :class:`~bipedlab.robots._user_robot.UserRobot`): the scenario scaled to it
+            (docs/robot_files.md, "The landing experiment").
+    """
+    from bipedlab.experiments._landing_scenario import ground_error_offsets, leg_length_offsets
+    from bipedlab.sim import run_closed_loop
+
+    sim, desc, plan, swing, popc = _build(sc, robot)
     dt = sim.control_period
-    plan = sc.plan()
-    pat = preview_pattern(plan, pattern_com_height(desc), dt, swing=SwingProfile.from_seed000())
+    pat = preview_pattern(plan, pattern_com_height(desc), dt, swing=swing)
     wparams = None if sc.walker_feedback else WalkingControllerParams.open_loop(sim.robot)
     walker = WalkingController(sim.robot, pat, wparams, control_period=dt)
     mass = sim.mass
+    if robot is None:
+        offsets = sc.offsets(pat.t)
+    else:  # the robot's own plan, the scenario's heights unscaled (docs/robot_files.md)
+        offsets = ground_error_offsets(plan, pat.t, sc.ground_error_m) + leg_length_offsets(
+            len(pat.t), sc.leg_length_diff_m
+        )
     ctl = LandingWalker(
         walker,
         sc.controller,
-        offsets=sc.offsets(pat.t),
+        offsets=offsets,
         mass_kg=mass,
         damping=_damping_params(sc, mass) if sc.controller == "damping" else None,
-        popc=sc.popc,
+        popc=popc,
     )
     obs = sim.reset(ctl.initial_q(), settle_s=sc.settle_s, base_xy=walker.initial_base_xy)
     ctl.reset()
@@ -201,4 +283,5 @@ def run_trial(sc: LandingScenario, *, video_path: str | Path | None = None) -> T
         mass,
         events,
         Path(video_path) if recorder is not None else None,
+        sim.robot,
     )

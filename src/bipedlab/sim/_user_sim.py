@@ -336,7 +336,10 @@ class UserSimulator(Simulator):
             d.ctrl[self._held_act] = self._held_ctrl
 
     def _per_foot(self, fvert: np.ndarray, other: np.ndarray) -> np.ndarray:
-        k = self._foot_of[other]
+        # a contact without the floor (robot against robot) has fvert 0 and an ``other`` that
+        # is no geom index: it belongs to no foot
+        ok = (other >= 0) & (other < self._foot_of.size)
+        k = np.where(ok, self._foot_of[np.where(ok, other, 0)], -1)
         return np.array([fvert[k == 0].sum(), fvert[k == 1].sum()])
 
     def observe(self) -> Observation:
