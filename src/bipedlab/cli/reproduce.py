@@ -29,6 +29,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="output directory (default: results)",
     )
     p.add_argument("--quick", action="store_true", help="shortened runs (as CI uses)")
+    p.add_argument(
+        "--robot",
+        metavar="ROBOT.toml",
+        default=None,
+        help="run on a robot file instead of the paper's robot (landing only)",
+    )
     p.set_defaults(func=_run)
 
 
@@ -39,6 +45,13 @@ def _run(args: argparse.Namespace) -> int:
     papers = args.papers or list(registry.PAPERS)
     for paper in papers:  # validate all names before the long work starts
         registry.get(paper)
+    if args.robot is not None:
+        bad = [p for p in papers if p != "landing"]
+        if bad:
+            raise ParameterError("--robot", "only with paper landing", ", ".join(bad))
+        from bipedlab.robots._user_robot import load_user_robot
+
+        load_user_robot(args.robot)  # a bad file: its problems, before any work
     check_out_dir(args.out)  # a file, a read-only or uncreatable folder: one line, before work
     for paper in papers:
         if (args.out / paper).exists() and not (args.out / paper).is_dir():
@@ -49,7 +62,7 @@ def _run(args: argparse.Namespace) -> int:
     for paper in papers:
         t0 = time.perf_counter()
         print(f"== reproduce {paper} -> {args.out / paper}", flush=True)
-        summary = registry.run(paper, args.out, quick=args.quick)
+        summary = registry.run(paper, args.out, quick=args.quick, robot=args.robot)
         summary["wall_time_s"] = round(time.perf_counter() - t0, 2)
         summaries[paper] = summary
         print(json.dumps({paper: summary}, indent=2, default=str), flush=True)

@@ -59,7 +59,7 @@ LANDING_PARAMS: tuple[Param, ...] = _declare(
     landing._TASK_PARAMS,
     (landing.LandingScenario, PoPcParams),
     controller=Param("controller", str, choices=landing.TASK_CONTROLLERS),
-    robot=Param("robot", str, choices=("hansaram7",)),
+    robot=Param("robot", str),  # hansaram7 or a robot file: _check_landing
     speed=Param("speed", float, lo=0.0, lo_open=True, unit="m/s"),
     tuned_v_mps=Param("tuned_v_mps", float, unit="m/s"),
     tuned_omega_per_s=Param("tuned_omega_per_s", float, unit="1/s"),
@@ -68,7 +68,10 @@ LANDING_PARAMS: tuple[Param, ...] = _declare(
 
 
 def _check_landing(params: dict[str, Any]) -> None:
-    """Build the scenario and PO/PC parameters as ``landing_trial`` does: their checks judge."""
+    """Build the scenario and PO/PC parameters as ``landing_trial`` does: their checks judge;
+    a robot file is loaded (its path already made relative to the sweep file's folder)."""
+    if "robot" in params:
+        landing.check_landing_robot(params["robot"])
     fields = {k: params[k] for k in landing._SCENARIO_PARAMS if k in params}
     tuned = fields.get("controller") == "damping_tuned"
     if tuned:

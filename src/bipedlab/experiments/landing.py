@@ -112,13 +112,19 @@ def run_controllers(
     *,
     controllers: tuple[str, ...] = CONTROLLERS,
     video_dir: Path | None = None,
+    robot: Any = None,
 ) -> dict[str, TrialResult]:
-    """Run ``base`` once per landing controller (same seed, same disturbance)."""
+    """Run ``base`` once per landing controller (same seed, same disturbance); ``robot``: a
+    robot file instead of hansaram7 (:func:`run_trial`)."""
     out = {}
     for c in controllers:
         sc = dataclasses.replace(base, controller=c)
         vp = None if video_dir is None else Path(video_dir) / f"landing_{c}.mp4"
-        out[c] = run_trial(sc, video_path=vp)
+        out[c] = (
+            run_trial(sc, video_path=vp)
+            if robot is None
+            else run_trial(sc, video_path=vp, robot=robot)
+        )
     return out
 
 
@@ -199,13 +205,16 @@ def _claims(ours: dict[str, dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
+def run(out_dir: Path, *, quick: bool = False, robot: str | None = None) -> dict[str, Any]:
     """``bipedlab reproduce landing``: the three controllers on seed 000's gait.
 
     Args:
         out_dir: Output folder (figures, ``metrics.json``, video, logs).
         quick: Shortened run for CI (5 steps instead of 12, no video, no damping tuning, no
             disturbed scenario, no robustness sweep).
+        robot: A robot file to run the scenario on instead of hansaram7 (docs/robot_files.md,
+            "The landing experiment"); only with ``quick`` (the tuning and the robustness
+            sweep are hansaram7's).
 
     Returns:
         A JSON-friendly summary: ours beside the paper's, and which claims hold.
@@ -213,17 +222,24 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
     from bipedlab.experiments._landing_plots import write_figures
     from bipedlab.robots import get_robot
 
+    if robot is not None and not quick:
+        raise ParameterError("robot", "a robot file only with --quick", robot)
+    user = None
+    if robot is not None:
+        from bipedlab.robots._user_robot import load_user_robot
+
+        user = load_user_robot(robot)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     n_steps = _N_STEPS_QUICK if quick else _N_STEPS_FULL
     base = LandingScenario(ground_error_m=DEFAULT_GROUND_ERROR_M, n_steps=n_steps, seed=0)
     video_dir = None if quick else out
-    results = run_controllers(base, video_dir=video_dir)
+    results = run_controllers(base, video_dir=video_dir, robot=user)
     t_end = float(results["none"].df["t"].iloc[-1])
     files = write_figures(
         results,
         out,
-        robot=get_robot("hansaram7"),
+        robot=get_robot("hansaram7") if user is None else results["none"].robot,
         t0=base.analysis_start_s,
         t1=min(t_end, base.analysis_start_s + 5.0),
     )
@@ -238,6 +254,7 @@ def run(out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
             "control_period_s": base.control_period_s,
             "seed": base.seed,
             "quick": quick,
+            **({} if user is None else {"robot": str(user.path)}),
         },
         "ours": ours,
         "paper": PAPER,
@@ -294,6 +311,27 @@ _TUNED_KEYS = ("tuned_v_mps", "tuned_omega_per_s", "tuned_sigma_on")
 _DAMPING_KEYS = ("damping_v_mps", "damping_omega_per_s", "damping_sigma_on")
 
 
+def check_landing_robot(robot: Any) -> Any:
+    """``None`` for ``"hansaram7"``, the loaded robot for a robot file (a ``.toml`` path).
+
+    Raises:
+        ParameterError: naming ``robot``, for another name or a robot file that does not load.
+    """
+    from bipedlab._errors import BipedlabError
+
+    if robot == "hansaram7":
+        return None
+    if isinstance(robot, str) and robot.endswith(".toml"):
+        from bipedlab.robots._user_robot import load_user_robot
+
+        try:
+            return load_user_robot(robot)
+        except (BipedlabError, OSError) as exc:
+            first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise ParameterError("robot", "a robot file that loads", robot, hint=first) from None
+    raise ParameterError("robot", "'hansaram7' or a robot file path/to/robot.toml", robot)
+
+
 def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     """Sweep task (``bipedlab.sweep`` contract): one closed-loop landing trial.
 
@@ -314,7 +352,9 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
             ``recovery_tol_m``, ``mass_kg``, ``g`` (defaults :meth:`PoPcParams.from_paper` at
             the control period; used by controller ``popc``);
         ``speed`` [m/s]: the walking speed instead of ``speed_factor`` (seed 000: 0.053);
-        ``robot``: only ``hansaram7``;
+        ``robot``: ``hansaram7`` (default) or a robot file ``path/to/robot.toml`` (a sweep
+            file's relative path is relative to the sweep file; docs/robot_files.md, "The
+            landing experiment");
         ``tuned_v_mps`` [m/s], ``tuned_omega_per_s`` [1/s], ``tuned_sigma_on`` [-, of m g]: the
             damping parameters of controller ``damping_tuned`` (all three needed by it, ignored
             by the other controllers, so a grid can cross the four controllers with the tuned
@@ -331,8 +371,7 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
     unknown = sorted(set(params) - set(_TASK_PARAMS))
     if unknown:
         raise ParameterError("params", f"names among {', '.join(_TASK_PARAMS)}", unknown[0])
-    if params.get("robot", "hansaram7") != "hansaram7":
-        raise ParameterError("robot", "'hansaram7' (seed 000's robot)", params.get("robot"))
+    robot = check_landing_robot(params.get("robot", "hansaram7"))
     fields = {k: params[k] for k in _SCENARIO_PARAMS if k in params}
     controller = fields.get("controller", "none")
     if controller not in TASK_CONTROLLERS:
@@ -367,7 +406,7 @@ def landing_trial(params: dict[str, Any], seed: int) -> dict[str, Any]:
         sc = dataclasses.replace(
             sc, popc=dataclasses.replace(PoPcParams.from_paper(sc.control_period_s), **popc)
         )
-    r = run_trial(sc)
+    r = run_trial(sc) if robot is None else run_trial(sc, robot=robot)
     keep = (
         *METRIC_KEYS,
         "peak_force_any_N",

@@ -43,8 +43,13 @@ def get(paper: str) -> Callable[..., dict[str, Any]]:
     return getattr(importlib.import_module(module), func)
 
 
-def run(paper: str, out_dir: Path, *, quick: bool = False) -> dict[str, Any]:
-    """Run one paper's reproduction into ``out_dir / paper``."""
+def run(
+    paper: str, out_dir: Path, *, quick: bool = False, robot: str | None = None
+) -> dict[str, Any]:
+    """Run one paper's reproduction into ``out_dir / paper`` (``robot``: a robot file, for the
+    papers that take one: ``landing``)."""
     target = Path(out_dir) / paper
     target.mkdir(parents=True, exist_ok=True)
-    return get(paper)(target, quick=quick)
+    if robot is None:
+        return get(paper)(target, quick=quick)
+    return get(paper)(target, quick=quick, robot=robot)

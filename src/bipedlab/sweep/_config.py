@@ -365,7 +365,39 @@ def load_sweep_config(path: str | Path) -> SweepConfig:
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(str(p), None, f"TOML syntax error: {exc}") from None
     stem = p.stem if _valid_name(p.stem) else "sweep"
+    _resolve_robot_files(data, p.parent)
     return parse_sweep_config(data, source=str(p), text=text, default_name=stem)
+
+
+def _resolve_robot_files(data: Any, folder: Path) -> None:
+    """Make every ``robot = "path/to/robot.toml"`` value of a sweep file (in ``[fixed]``, a grid's
+    ``values``, a random design's ``choices`` or a list's points) absolute, relative to the
+    sweep file's ``folder``; the task's check then loads it (a wrong path: a ConfigError naming
+    the field before any task runs)."""
+
+    def fix(v: Any) -> Any:
+        if isinstance(v, str) and v.endswith(".toml") and not Path(v).is_absolute():
+            return str((folder / v).resolve())
+        return v
+
+    if not isinstance(data, dict):
+        return
+    fixed = data.get("fixed")
+    if isinstance(fixed, dict) and "robot" in fixed:
+        fixed["robot"] = fix(fixed["robot"])
+    design = data.get("design")
+    if not isinstance(design, dict):
+        return
+    axis = design.get("params", {}).get("robot") if isinstance(design.get("params"), dict) else None
+    if isinstance(axis, dict):
+        for key in ("values", "choices"):
+            if isinstance(axis.get(key), list):
+                axis[key] = [fix(v) for v in axis[key]]
+    points = design.get("points")
+    if isinstance(points, list):
+        for pt in points:
+            if isinstance(pt, dict) and "robot" in pt:
+                pt["robot"] = fix(pt["robot"])
 
 
 def _valid_name(name: str) -> bool:
