@@ -136,19 +136,26 @@ def _user_sole_xml(user, mass: float | None, friction: float | None) -> tuple[st
 
 def _sole_model(
     robot: str | RobotDescription, contact: str, mass: float | None, friction: float | None
-) -> _Sole:
+) -> tuple[RobotDescription, mujoco.MjModel, mujoco.MjData]:
     import dataclasses
 
-    if _is_user(robot):
-        xml, mu, r = _user_sole_xml(_user(robot), mass, friction)
-        m = mujoco.MjModel.from_xml_string(xml)
-        return _Sole(m, mujoco.MjData(m), 0.0, mu, r)
     desc = get_robot(robot)
     if friction is not None:
         desc = dataclasses.replace(desc, friction=float(friction))
     m = mujoco.MjModel.from_xml_string(build_sole_mjcf(desc, mass=mass, contact=contact))
+    return desc, m, mujoco.MjData(m)
+
+
+def _sole(robot: object, contact: str, mass: float | None, friction: float | None) -> _Sole:
+    """The lone sole of a built-in robot (:func:`_sole_model`) or of a robot file
+    (:func:`_user_sole_xml`)."""
+    if _is_user(robot):
+        xml, mu, r = _user_sole_xml(_user(robot), mass, friction)
+        m = mujoco.MjModel.from_xml_string(xml)
+        return _Sole(m, mujoco.MjData(m), 0.0, mu, r)
+    desc, m, d = _sole_model(robot, contact, mass, friction)
     r = float(np.hypot(desc.sole.length / 2, desc.sole.width / 2))
-    return _Sole(m, mujoco.MjData(m), desc.sole.thickness / 2, desc.friction, r)
+    return _Sole(m, d, desc.sole.thickness / 2, desc.friction, r)
 
 
 def _normal_and_tangential(m: mujoco.MjModel, d: mujoco.MjData) -> tuple[float, np.ndarray]:
@@ -220,7 +227,7 @@ def sole_drop(
         :class:`DropResult`.
     """
     check_range("height", height, 0.0, 0.5, lo_open=True, unit="m")
-    sole = _sole_model(robot, contact, mass, None)
+    sole = _sole(robot, contact, mass, None)
     m, d, half = sole.m, sole.d, sole.z_off
     d.qpos[2] = height + half
     mujoco.mj_forward(m, d)
@@ -312,7 +319,7 @@ def slip_onset(
         mass: mass the sole carries [kg] (default the robot's mass).
     """
     check_range("rate", rate, 0.0, 10.0, lo_open=True, unit="1/s")
-    sole = _sole_model(robot, contact, mass, friction)
+    sole = _sole(robot, contact, mass, friction)
     m, d = sole.m, sole.d
     _settle(m, d, sole.z_off, 0.2)
     w = float(m.body_mass[1]) * _G
@@ -346,7 +353,7 @@ def torsional_limit(
             sole's corner radius).
         mass: mass the sole carries [kg] (default the robot's mass).
     """
-    sole = _sole_model(robot, contact, mass, friction)
+    sole = _sole(robot, contact, mass, friction)
     m, d = sole.m, sole.d
     _settle(m, d, sole.z_off, 0.2)
     w = float(m.body_mass[1]) * _G
@@ -700,7 +707,7 @@ def characterise(robot: str | RobotDescription, *, drive: str = "ideal") -> dict
     if _is_user(robot):
         _check_user_drive(drive)
         desc = _user(robot)
-        name, mu, mass = desc.name, _sole_model(desc, "rigid", None, None).mu, desc.mass
+        name, mu, mass = desc.name, _sole(desc, "rigid", None, None).mu, desc.mass
         contact = "mjcf"
     else:
         desc = get_robot(robot)
