@@ -244,7 +244,7 @@ class ZmpDcmFeedback:
         zr = np.asarray(zmp_ref, dtype=float)
         zm = np.asarray(zmp_meas, dtype=float)
         p = self.params
-        if p.k_zmp > 0.0 and np.all(np.isfinite(zm)):
+        if p.k_zmp > 0.0 and np.isfinite(zm).all():
             e = zm - zr
             if p.t_bias > 0.0:
                 self.bias = self.bias + (p.dt / max(p.t_bias, p.dt)) * (e - self.shift - self.bias)
@@ -360,9 +360,10 @@ class WalkingStabilizer:
     ) -> FloatArray:
         """Desired foot torques (2, 2) [N m] about the sole points (see the class docstring)."""
         tau = np.zeros((2, 2))
-        if int(np.count_nonzero(support)) != 1 or not np.all(np.isfinite(zmp_des)):
+        s0, s1 = bool(support[0]), bool(support[1])
+        if s0 == s1 or not np.isfinite(zmp_des).all():
             return tau
-        j = int(np.flatnonzero(support)[0])
+        j = 0 if s0 else 1
         d = foot_rot[j].T @ np.array(
             [zmp_des[0] - foot_pos[j, 0], zmp_des[1] - foot_pos[j, 1], 0.0]
         )

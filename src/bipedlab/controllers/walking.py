@@ -356,21 +356,22 @@ class WalkingController:
     def measured_zmp(self, obs: Observation, i: int) -> tuple[FloatArray, FloatArray, float]:
         """ZMP from the foot sensors with the feet at their planned poses (world, (2,) [m]),
         the per-foot CoP in the sole frames (2, 2) and the total vertical force [N]."""
-        fz = obs.foot_force[:, 2]
-        tq = obs.foot_torque
+        # Python floats (the same double operations as on numpy scalars, cheaper per element)
+        fz = obs.foot_force[:, 2].tolist()
+        tq = obs.foot_torque.tolist()
         thr = self.params.min_force
         cop = np.full((2, 2), np.nan)
         px = py = tot = 0.0
         for j in range(2):
-            f = float(fz[j])
+            f = fz[j]
             if f > thr:
-                cx = -float(tq[j, 1]) / f
-                cy = float(tq[j, 0]) / f
+                cx = -tq[j][1] / f
+                cy = tq[j][0] / f
                 cop[j, 0], cop[j, 1] = cx, cy
-                R = self.foot_R[i, j]
-                P = self.foot_p[i, j]
-                px += f * (P[0] + R[0, 0] * cx + R[0, 1] * cy)
-                py += f * (P[1] + R[1, 0] * cx + R[1, 1] * cy)
+                (r00, r01, _), (r10, r11, _), _ = self.foot_R[i, j].tolist()
+                p0, p1, _ = self.foot_p[i, j].tolist()
+                px += f * (p0 + r00 * cx + r01 * cy)
+                py += f * (p1 + r10 * cx + r11 * cy)
                 tot += f
         if tot <= 0.0:
             return np.full(2, np.nan), cop, 0.0

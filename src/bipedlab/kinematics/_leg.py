@@ -175,12 +175,16 @@ def leg_ik(
     s = side_sign(side)
     A, B, d = geom.thigh, geom.shank, geom.ankle_to_sole
     hip = (0.0, s * geom.hip_offset_y, geom.hip_offset_z)
+    # the scalar part on Python floats (the same IEEE double operations as on numpy scalars,
+    # without numpy's per-element indexing cost)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, dtype=float).tolist()
+    p0, p1, p2 = np.asarray(p, dtype=float).tolist()
     # ankle joint = sole + d * (foot z axis); r = hip - ankle in the foot frame
-    ax, ay, az = p[0] + d * R[0, 2], p[1] + d * R[1, 2], p[2] + d * R[2, 2]
+    ax, ay, az = p0 + d * r02, p1 + d * r12, p2 + d * r22
     dx, dy, dz = hip[0] - ax, hip[1] - ay, hip[2] - az
-    rx = R[0, 0] * dx + R[1, 0] * dy + R[2, 0] * dz
-    ry = R[0, 1] * dx + R[1, 1] * dy + R[2, 1] * dz
-    rz = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
+    rx = r00 * dx + r10 * dy + r20 * dz
+    ry = r01 * dx + r11 * dy + r21 * dz
+    rz = r02 * dx + r12 * dy + r22 * dz
     C = math.sqrt(rx * rx + ry * ry + rz * rz)
     lo, hi = abs(A - B), A + B
     if rz <= 0.0:
@@ -197,10 +201,10 @@ def leg_ik(
     gamma = math.atan2(-A * math.sin(q4), A * math.cos(q4) + B)
     q5 = gamma - beta
     # hip rotation M = R_foot Rx(-q6) Ry(-(q4 + q5)) = Rz(q1) Rx(q2) Ry(q3)
-    M = R @ rot_x(-q6) @ rot_y(-(q4 + q5))
-    q1 = math.atan2(-M[0, 1], M[1, 1])
-    q2 = math.atan2(M[2, 1], -M[0, 1] * math.sin(q1) + M[1, 1] * math.cos(q1))
-    q3 = math.atan2(-M[2, 0], M[2, 2])
+    (m00, m01, _), (_, m11, _), (m20, m21, m22) = (R @ rot_x(-q6) @ rot_y(-(q4 + q5))).tolist()
+    q1 = math.atan2(-m01, m11)
+    q2 = math.atan2(m21, -m01 * math.sin(q1) + m11 * math.cos(q1))
+    q3 = math.atan2(-m20, m22)
     return np.array([q1, q2, q3, q4, q5, q6])
 
 

@@ -115,6 +115,18 @@ class SimOptions:
         return ("geared",) * 6 if self.drive == "geared" else tuple(robot.drives.kind)
 
 
+_EDGES: dict[int, np.ndarray] = {}
+
+
+def _pyramid_edges(dim: int) -> np.ndarray:
+    """Offsets of the ``2 (dim - 1)`` pyramid-edge rows of a contact in ``efc_force``
+    (cached: the same array every tick)."""
+    e = _EDGES.get(dim)
+    if e is None:
+        e = _EDGES[dim] = np.arange(2 * (dim - 1))
+    return e
+
+
 class Simulator:
     """One robot on a flat floor in MuJoCo.
 
@@ -163,6 +175,7 @@ class Simulator:
         self.substeps = desc.substeps
         self.dt = desc.physics_timestep
         self.mass = float(mujoco.mj_getTotalmass(self.model))
+        self._weight = np.array([0.0, 0.0, self.mass * _G])  # (3,) [N], see _update_momentum
         self._lookup()
         self._rng = np.random.default_rng(self.options.seed)
         lp = (
@@ -460,7 +473,7 @@ class Simulator:
         if prev is not None:
             T = self.control_period
             c_mid = 0.5 * (c + prev[0])
-            F = (P - prev[1]) / T + np.array([0.0, 0.0, self.mass * _G])
+            F = (P - prev[1]) / T + self._weight
             N = (L - prev[2]) / T  # about the (moving) CoM; the c x P correction vanishes
             if F[2] > 1e-6 * self.mass * _G:
                 self._zmp_model = np.array(
@@ -494,7 +507,7 @@ class Simulator:
         dim = con.dim
         uniform = (dim == dim[0]).all() and dim[0] >= 3 and (adr >= 0).all()
         if uniform and self._pyramidal:
-            f = d.efc_force[adr[:, None] + np.arange(2 * (dim[0] - 1))]
+            f = d.efc_force[adr[:, None] + _pyramid_edges(int(dim[0]))]
             mu = con.friction
             fvert = np.abs(
                 f.sum(axis=1) * frame[:, 2]
