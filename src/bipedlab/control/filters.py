@@ -29,7 +29,7 @@ __all__ = ["FirstOrderLowPass", "DiscreteFirstOrder", "first_order_lag_zoh"]
 
 def _as_state(value: float | FloatArray) -> float | FloatArray:
     arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise ParameterError("value", "finite number(s)", value)
     return float(arr) if arr.ndim == 0 else arr.copy()
 

@@ -88,7 +88,7 @@ def check_contact_limits(f: FloatArray, tau: FloatArray, sole: SoleLimits) -> Co
     """Check eqs. (6)-(7) for one foot wrench (f [N], tau [N m], each length 3)."""
     ff = np.asarray(f, float).reshape(-1)
     tt = np.asarray(tau, float).reshape(-1)
-    if ff.size != 3 or tt.size != 3 or not (np.all(np.isfinite(ff)) and np.all(np.isfinite(tt))):
+    if ff.size != 3 or tt.size != 3 or not (np.isfinite(ff).all() and np.isfinite(tt).all()):
         raise ParameterError("f, tau", "two finite 3-vectors", (f, tau))
     fx, fy, fz = ff
     tx, ty, tz = tt

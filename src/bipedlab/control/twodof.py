@@ -39,6 +39,13 @@ from bipedlab._params import check_range
 __all__ = ["TwoDofParams", "TwoDofTorqueController"]
 
 
+def _finite(name: str, value: object) -> float:
+    """``check_range(name, value)`` with a fast path for finite floats (per-tick inputs)."""
+    if isinstance(value, float) and math.isfinite(value):
+        return float(value)
+    return check_range(name, value)
+
+
 @dataclass(frozen=True)
 class TwoDofParams:
     """Parameters of :class:`TwoDofTorqueController`.
@@ -151,8 +158,8 @@ class TwoDofTorqueController:
             The displacement command u(k+1) (rotation [rad] or height [m]).
         """
         p = self.params
-        yy = check_range("y", y)
-        yr = check_range("y_ref", y_ref)
+        yy = _finite("y", y)
+        yr = _finite("y_ref", y_ref)
         if not active:
             self._ub = 0.0
             self._e_prev = 0.0

@@ -133,7 +133,7 @@ class LandingWalker:
         body[:2] += w.shift
         Rb = w.body_R[i]
         Rf = w.foot_R[i, j]
-        if np.any(w.foot_rot[j] != 0.0):
+        if (w.foot_rot[j] != 0.0).any():
             Rf = Rf @ rot_x(w.foot_rot[j, 0]) @ rot_y(w.foot_rot[j, 1])
         p = w.foot_p[i, j].copy()
         p[2] = z_target

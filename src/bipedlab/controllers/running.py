@@ -50,6 +50,8 @@ KALMAN = AttitudeKalmanParams(
     initial_angle_std=0.01, initial_bias_std=0.002, accel_angle_noise=0.5, estimate_bias=False
 )
 _FLIGHT_CODE = PHASE_CODES.index(RunPhase.FLIGHT)
+_ZERO3 = np.zeros(3)  # body origin of the FK (read-only)
+_ZERO3.flags.writeable = False
 
 
 class RunningController:
@@ -215,8 +217,10 @@ class RunningController:
             raise ParameterError("obs.q", "12 finite joint angles [rad]", qm)
         # feet in LEG_ORDER (left, right), as the pattern's arrays and the observation's
         p_feet, r_feet = self._feet(r_b, qm)
-        f = np.stack([r_feet[k] @ obs.foot_force[k] for k in range(2)])
-        tau = np.stack([r_feet[k] @ obs.foot_torque[k] for k in range(2)])
+        ff, ft = obs.foot_force, obs.foot_torque
+        f, tau = np.empty((2, 3)), np.empty((2, 3))
+        f[0], f[1] = r_feet[0] @ ff[0], r_feet[1] @ ff[1]
+        tau[0], tau[1] = r_feet[0] @ ft[0], r_feet[1] @ ft[1]
         i = self._clock(f[:, 2])
         # servo-lag lead (not in seed 001, docs/running.md): the joint references are read
         # ``lead_s`` ahead of the pattern clock; phase and designed forces are not. While a
@@ -307,8 +311,10 @@ class RunningController:
     def _feet(self, r_b: FloatArray, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Sole positions (2, 3) [m] and orientations (2, 3, 3) relative to the body origin for
         body attitude ``r_b`` and joint angles ``q``, feet in LEG_ORDER (left, right)."""
-        pl, rl, pr, rr = feet_fk(self.robot.leg, np.zeros(3), r_b, q, check=False)
-        return np.stack([pl, pr]), np.stack([rl, rr])  # feet_fk returns LEG_ORDER's order
+        pl, rl, pr, rr = feet_fk(self.robot.leg, _ZERO3, r_b, q, check=False)
+        p, r = np.empty((2, 3)), np.empty((2, 3, 3))  # feet_fk returns LEG_ORDER's order
+        p[0], p[1], r[0], r[1] = pl, pr, rl, rr
+        return p, r
 
     def _regen(
         self,

@@ -86,7 +86,7 @@ def run_closed_loop(
             raise ParameterError("controller.step(...)", "a JointCommand", type(cmd).__name__)
         q_cmd = np.asarray(cmd.q, dtype=float)
         ref = cmd.ref
-        if q_cmd.shape != (12,) or not np.all(np.isfinite(q_cmd)):
+        if q_cmd.shape != (12,) or not np.isfinite(q_cmd).all():
             raise ParameterError("controller.step(...)", "12 finite joint references [rad]", q_cmd)
         if runlog is not None:
             runlog.append(obs, q_cmd, ref, sim.true_state())
