@@ -505,9 +505,10 @@ class Simulator:
         adr = con.efc_address
         frame = con.frame  # rows: normal, tangent 1, tangent 2 (world); z components 2, 5, 8
         dim = con.dim
-        uniform = (dim == dim[0]).all() and dim[0] >= 3 and (adr >= 0).all()
+        d0 = dim[0]
+        uniform = d0 >= 3 and (dim == d0).all() and adr.min() >= 0
         if uniform and self._pyramidal:
-            f = d.efc_force[adr[:, None] + _pyramid_edges(int(dim[0]))]
+            f = d.efc_force[adr[:, None] + _pyramid_edges(int(d0))]
             mu = con.friction
             fvert = np.abs(
                 f.sum(axis=1) * frame[:, 2]
@@ -581,8 +582,9 @@ class Simulator:
             base_angvel=d.qvel[3:6].copy(),
             com=d.subtree_com[b].copy(),
             com_vel=d.subtree_linvel[b].copy(),
-            foot_pos=d.site_xpos[self._sole_site].copy(),
-            foot_rot=d.site_xmat[self._sole_site].reshape(2, 3, 3).copy(),
+            # index arrays: these reads are already copies
+            foot_pos=d.site_xpos[self._sole_site],
+            foot_rot=d.site_xmat[self._sole_site].reshape(2, 3, 3),
             foot_fz=fz,
             cop=cop,
             zmp_model=self._zmp_model.copy(),
