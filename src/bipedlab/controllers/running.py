@@ -231,7 +231,7 @@ class RunningController:
         q_d = self._q[j]
         # R_B^d: the pattern's body attitude (roll/pitch that keep the centroidal angular
         # momentum near zero, docs/running.md; upright without the momentum correction)
-        r_bd = rpy_to_matrix(*pat.body_rpy[j])
+        r_bd = rpy_to_matrix(*pat.body_rpy[j].tolist())
         # eqs. (1)-(2): feet relative to p_B^in = origin
         p_feet_d, r_feet_d = self._feet(r_bd, q_d)
         # leg-compliance feed-forward (not in seed 001, docs/running.md): lower each sole by

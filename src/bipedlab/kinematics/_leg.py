@@ -210,12 +210,13 @@ def leg_ik(
 
 def _leg_pose(geom: LegGeometry, q: np.ndarray, sign: int) -> tuple[np.ndarray, np.ndarray]:
     """Sole pose of one leg, the same operations as :func:`leg_frames` (no checks, no axes)."""
+    q0, q1, q2, q3, q4, q5 = np.asarray(q, dtype=float).tolist()  # one read, Python floats
     p_hip = np.array([0.0, sign * geom.hip_offset_y, geom.hip_offset_z])
-    R_hip = rot_z(q[0]) @ rot_x(q[1]) @ rot_y(q[2])
+    R_hip = rot_z(q0) @ rot_x(q1) @ rot_y(q2)
     p_knee = p_hip - geom.thigh * R_hip[:, 2]
-    R_shank = R_hip @ rot_y(q[3])
+    R_shank = R_hip @ rot_y(q3)
     p_ankle = p_knee - geom.shank * R_shank[:, 2]
-    R_foot = R_shank @ rot_y(q[4]) @ rot_x(q[5])
+    R_foot = R_shank @ rot_y(q4) @ rot_x(q5)
     return p_ankle - geom.ankle_to_sole * R_foot[:, 2], R_foot
 
 
