@@ -175,12 +175,16 @@ def leg_ik(
     s = side_sign(side)
     A, B, d = geom.thigh, geom.shank, geom.ankle_to_sole
     hip = (0.0, s * geom.hip_offset_y, geom.hip_offset_z)
+    # the scalar part on Python floats (the same IEEE double operations as on numpy scalars,
+    # without numpy's per-element indexing cost)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, dtype=float).tolist()
+    p0, p1, p2 = np.asarray(p, dtype=float).tolist()
     # ankle joint = sole + d * (foot z axis); r = hip - ankle in the foot frame
-    ax, ay, az = p[0] + d * R[0, 2], p[1] + d * R[1, 2], p[2] + d * R[2, 2]
+    ax, ay, az = p0 + d * r02, p1 + d * r12, p2 + d * r22
     dx, dy, dz = hip[0] - ax, hip[1] - ay, hip[2] - az
-    rx = R[0, 0] * dx + R[1, 0] * dy + R[2, 0] * dz
-    ry = R[0, 1] * dx + R[1, 1] * dy + R[2, 1] * dz
-    rz = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
+    rx = r00 * dx + r10 * dy + r20 * dz
+    ry = r01 * dx + r11 * dy + r21 * dz
+    rz = r02 * dx + r12 * dy + r22 * dz
     C = math.sqrt(rx * rx + ry * ry + rz * rz)
     lo, hi = abs(A - B), A + B
     if rz <= 0.0:
@@ -197,21 +201,22 @@ def leg_ik(
     gamma = math.atan2(-A * math.sin(q4), A * math.cos(q4) + B)
     q5 = gamma - beta
     # hip rotation M = R_foot Rx(-q6) Ry(-(q4 + q5)) = Rz(q1) Rx(q2) Ry(q3)
-    M = R @ rot_x(-q6) @ rot_y(-(q4 + q5))
-    q1 = math.atan2(-M[0, 1], M[1, 1])
-    q2 = math.atan2(M[2, 1], -M[0, 1] * math.sin(q1) + M[1, 1] * math.cos(q1))
-    q3 = math.atan2(-M[2, 0], M[2, 2])
+    (m00, m01, _), (_, m11, _), (m20, m21, m22) = (R @ rot_x(-q6) @ rot_y(-(q4 + q5))).tolist()
+    q1 = math.atan2(-m01, m11)
+    q2 = math.atan2(m21, -m01 * math.sin(q1) + m11 * math.cos(q1))
+    q3 = math.atan2(-m20, m22)
     return np.array([q1, q2, q3, q4, q5, q6])
 
 
 def _leg_pose(geom: LegGeometry, q: np.ndarray, sign: int) -> tuple[np.ndarray, np.ndarray]:
     """Sole pose of one leg, the same operations as :func:`leg_frames` (no checks, no axes)."""
+    q0, q1, q2, q3, q4, q5 = np.asarray(q, dtype=float).tolist()  # one read, Python floats
     p_hip = np.array([0.0, sign * geom.hip_offset_y, geom.hip_offset_z])
-    R_hip = rot_z(q[0]) @ rot_x(q[1]) @ rot_y(q[2])
+    R_hip = rot_z(q0) @ rot_x(q1) @ rot_y(q2)
     p_knee = p_hip - geom.thigh * R_hip[:, 2]
-    R_shank = R_hip @ rot_y(q[3])
+    R_shank = R_hip @ rot_y(q3)
     p_ankle = p_knee - geom.shank * R_shank[:, 2]
-    R_foot = R_shank @ rot_y(q[4]) @ rot_x(q[5])
+    R_foot = R_shank @ rot_y(q4) @ rot_x(q5)
     return p_ankle - geom.ankle_to_sole * R_foot[:, 2], R_foot
 
 

@@ -115,6 +115,18 @@ class SimOptions:
         return ("geared",) * 6 if self.drive == "geared" else tuple(robot.drives.kind)
 
 
+_EDGES: dict[int, np.ndarray] = {}
+
+
+def _pyramid_edges(dim: int) -> np.ndarray:
+    """Offsets of the ``2 (dim - 1)`` pyramid-edge rows of a contact in ``efc_force``
+    (cached: the same array every tick)."""
+    e = _EDGES.get(dim)
+    if e is None:
+        e = _EDGES[dim] = np.arange(2 * (dim - 1))
+    return e
+
+
 class Simulator:
     """One robot on a flat floor in MuJoCo.
 
@@ -163,6 +175,7 @@ class Simulator:
         self.substeps = desc.substeps
         self.dt = desc.physics_timestep
         self.mass = float(mujoco.mj_getTotalmass(self.model))
+        self._weight = np.array([0.0, 0.0, self.mass * _G])  # (3,) [N], see _update_momentum
         self._lookup()
         self._rng = np.random.default_rng(self.options.seed)
         lp = (
@@ -460,7 +473,7 @@ class Simulator:
         if prev is not None:
             T = self.control_period
             c_mid = 0.5 * (c + prev[0])
-            F = (P - prev[1]) / T + np.array([0.0, 0.0, self.mass * _G])
+            F = (P - prev[1]) / T + self._weight
             N = (L - prev[2]) / T  # about the (moving) CoM; the c x P correction vanishes
             if F[2] > 1e-6 * self.mass * _G:
                 self._zmp_model = np.array(
@@ -492,9 +505,10 @@ class Simulator:
         adr = con.efc_address
         frame = con.frame  # rows: normal, tangent 1, tangent 2 (world); z components 2, 5, 8
         dim = con.dim
-        uniform = (dim == dim[0]).all() and dim[0] >= 3 and (adr >= 0).all()
+        d0 = dim[0]
+        uniform = d0 >= 3 and (dim == d0).all() and adr.min() >= 0
         if uniform and self._pyramidal:
-            f = d.efc_force[adr[:, None] + np.arange(2 * (dim[0] - 1))]
+            f = d.efc_force[adr[:, None] + _pyramid_edges(int(d0))]
             mu = con.friction
             fvert = np.abs(
                 f.sum(axis=1) * frame[:, 2]
@@ -568,8 +582,9 @@ class Simulator:
             base_angvel=d.qvel[3:6].copy(),
             com=d.subtree_com[b].copy(),
             com_vel=d.subtree_linvel[b].copy(),
-            foot_pos=d.site_xpos[self._sole_site].copy(),
-            foot_rot=d.site_xmat[self._sole_site].reshape(2, 3, 3).copy(),
+            # index arrays: these reads are already copies
+            foot_pos=d.site_xpos[self._sole_site],
+            foot_rot=d.site_xmat[self._sole_site].reshape(2, 3, 3),
             foot_fz=fz,
             cop=cop,
             zmp_model=self._zmp_model.copy(),
