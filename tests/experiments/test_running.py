@@ -255,3 +255,24 @@ def test_online_regeneration_closed_loop_smoke():
     # on [0, 1], |d0| <= 0.05 m, |dv0| <= 0.5 m/s, T < 0.3 s: < 0.05 + 0.03 m
     assert np.abs(off).max() < 0.05 + 0.03
     assert np.all(off[:, 2] == 0.0)  # horizontal only by default
+
+
+def test_friction_reaches_the_running_robot():
+    """The sole-floor friction coefficient reaches the physics (issues 10, 12): before the friction
+    fix every mu < 1 acted as the floor's 1.0 and these runs were bit-identical. The closed loop
+    over 8 supports at mu = 0.3 runs differently from mu = 1.0: its achieved speed differs by
+    more than 5 % (measured: 0.147 vs 0.178 m/s) and its flights are shorter (0.067 vs 0.036 s
+    mean: the feet slide at touchdown)."""
+    from bipedlab.experiments._running_realism import sim_robot
+    from bipedlab.experiments._running_trial import closed_loop_settings
+
+    pp = RunningPatternParams.from_seed001(n_steps=8)
+    out = {}
+    for mu in (1.0, 0.3):
+        real = RunningRealism(friction=mu)
+        ol = run_trial(pp, real, closed_loop=False)
+        flags, ctrl = closed_loop_settings(sim_robot(real), ol.pattern)
+        out[mu] = run_trial(pp, real, flags=flags, pattern=ol.pattern, controller=ctrl).metrics
+    v1, v03 = out[1.0]["speed_mps"], out[0.3]["speed_mps"]
+    assert abs(v03 - v1) > 0.05 * abs(v1), (v1, v03)
+    assert out[0.3]["flight_time_s_mean"] < out[1.0]["flight_time_s_mean"]
