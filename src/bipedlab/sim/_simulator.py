@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -125,6 +126,20 @@ def _pyramid_edges(dim: int) -> np.ndarray:
     if e is None:
         e = _EDGES[dim] = np.arange(2 * (dim - 1))
     return e
+
+
+def lowest_sole_vertex(m: mujoco.MjModel, d: mujoco.MjData, geoms: Iterable[int]) -> float:
+    """Height [m] of the lowest bottom-face vertex of the box geoms ``geoms`` (after
+    ``mj_kinematics``): what a reset subtracts from the base height to put the soles on z = 0."""
+    lowest = np.inf
+    for g in geoms:
+        half = m.geom_size[g]
+        R = d.geom_xmat[g].reshape(3, 3)
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                v = d.geom_xpos[g] + R @ (half * np.array([sx, sy, -1.0]))
+                lowest = min(lowest, v[2])
+    return float(lowest)
 
 
 class Simulator:
@@ -324,16 +339,7 @@ class Simulator:
         d.qpos[2] = 1.0
         d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
         mujoco.mj_kinematics(m, d)
-        # lowest sole-box vertex -> z = 0
-        lowest = np.inf
-        for g in self._sole_geom:
-            half = m.geom_size[g]
-            R = d.geom_xmat[g].reshape(3, 3)
-            for sx in (-1, 1):
-                for sy in (-1, 1):
-                    v = d.geom_xpos[g] + R @ (half * np.array([sx, sy, -1.0]))
-                    lowest = min(lowest, v[2])
-        d.qpos[2] -= lowest
+        d.qpos[2] -= lowest_sole_vertex(m, d, self._sole_geom)  # lowest sole-box vertex -> z = 0
 
     def _set_ctrl(self, q: np.ndarray) -> None:
         if self._act is None:

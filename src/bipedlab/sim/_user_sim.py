@@ -34,7 +34,7 @@ from bipedlab.robots import FootSensorKind, Link, SensorNoise, ServoParams, Sole
 from bipedlab.robots._user_robot import UserRobot, load_user_robot
 from bipedlab.robots._user_view import UserRobotDescription
 from bipedlab.sim._mj import mujoco
-from bipedlab.sim._simulator import SimOptions, Simulator
+from bipedlab.sim._simulator import SimOptions, Simulator, lowest_sole_vertex
 from bipedlab.sim._types import Observation
 
 __all__ = ["UserSimulator", "describe_user_robot", "is_robot_file"]
@@ -319,15 +319,7 @@ class UserSimulator(Simulator):
         d.qpos[a : a + 2] = base_xy
         d.qpos[a + 2] = 1.0
         mujoco.mj_kinematics(m, d)
-        lowest = np.inf
-        for g in self._sole_geom:
-            half = m.geom_size[g]
-            R = d.geom_xmat[g].reshape(3, 3)
-            for sx in (-1, 1):
-                for sy in (-1, 1):
-                    v = d.geom_xpos[g] + R @ (half * np.array([sx, sy, -1.0]))
-                    lowest = min(lowest, v[2])
-        d.qpos[a + 2] -= lowest
+        d.qpos[a + 2] -= lowest_sole_vertex(m, d, self._sole_geom)
 
     def _set_ctrl(self, q: np.ndarray) -> None:
         d = self.data
