@@ -36,17 +36,7 @@ def _obs_items(obs: Observation) -> list[tuple[str, np.ndarray]]:
 
 def _obs_values(obs: Observation) -> tuple[np.ndarray, ...]:
     """The values of :func:`_obs_items`, in its order (no names: the per-tick fast path)."""
-    if obs.fsr is not None:
-        return (
-            obs.q,
-            obs.dq,
-            obs.accel,
-            obs.gyro,
-            obs.foot_force.reshape(-1),
-            obs.foot_torque.reshape(-1),
-            obs.fsr.reshape(-1),
-        )
-    return (
+    values = (
         obs.q,
         obs.dq,
         obs.accel,
@@ -54,6 +44,7 @@ def _obs_values(obs: Observation) -> tuple[np.ndarray, ...]:
         obs.foot_force.reshape(-1),
         obs.foot_torque.reshape(-1),
     )
+    return values if obs.fsr is None else (*values, obs.fsr.reshape(-1))
 
 
 def _true_values(ts: TrueState) -> tuple[np.ndarray, ...]:
