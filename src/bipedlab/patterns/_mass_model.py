@@ -50,6 +50,22 @@ class MassModel:
         return sum(b[0] for b in self.body) + 2 * sum(lk[1] for lk in self.leg)
 
 
+def vee(w_hat: np.ndarray) -> np.ndarray:
+    """Angular velocities (N, 3) from (N, 3, 3) near-skew matrices ``dR/dt R^T`` (or
+    ``R^T dR/dt``): the axial vector of their skew part, ``(W - W^T)^vee / 2``."""
+    return (
+        np.stack(
+            [
+                w_hat[:, 2, 1] - w_hat[:, 1, 2],
+                w_hat[:, 0, 2] - w_hat[:, 2, 0],
+                w_hat[:, 1, 0] - w_hat[:, 0, 1],
+            ],
+            -1,
+        )
+        / 2
+    )
+
+
 def _rot(axis: int, a: np.ndarray) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     r = np.zeros(a.shape + (3, 3))
@@ -127,17 +143,7 @@ def whole_body_momentum(
     for m, x, r, inertia in parts:
         v = np.gradient(x, dt, axis=0)
         w_hat = np.gradient(r, dt, axis=0) @ np.transpose(r, (0, 2, 1))
-        w = (
-            np.stack(
-                [
-                    w_hat[:, 2, 1] - w_hat[:, 1, 2],
-                    w_hat[:, 0, 2] - w_hat[:, 2, 0],
-                    w_hat[:, 1, 0] - w_hat[:, 0, 1],
-                ],
-                -1,
-            )
-            / 2
-        )
+        w = vee(w_hat)
         i_w = np.einsum("nij,j,nkj->nik", r, inertia, r)
         d = x - com
         ang += m * np.cross(d, v - vcom) + np.einsum("nij,nj->ni", i_w, w)

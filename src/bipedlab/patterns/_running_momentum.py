@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from bipedlab.kinematics import LegGeometry, rpy_to_matrix
-from bipedlab.patterns._mass_model import MassModel, whole_body_momentum
+from bipedlab.patterns._mass_model import MassModel, vee, whole_body_momentum
 
 __all__ = ["MomentumMotion", "body_rates", "momentum_consistent", "share_moment"]
 
@@ -50,18 +50,7 @@ def _moving_average(x: np.ndarray, n: int) -> np.ndarray:
 def body_rates(rpy: np.ndarray, dt: float) -> np.ndarray:
     """Body-frame angular velocity (N, 3) [rad/s] of R = Rz Ry Rx(rpy) by central differences."""
     r = np.array([rpy_to_matrix(*a) for a in rpy])
-    w_hat = np.transpose(r, (0, 2, 1)) @ np.gradient(r, dt, axis=0)
-    return (
-        np.stack(
-            [
-                w_hat[:, 2, 1] - w_hat[:, 1, 2],
-                w_hat[:, 0, 2] - w_hat[:, 2, 0],
-                w_hat[:, 1, 0] - w_hat[:, 0, 1],
-            ],
-            -1,
-        )
-        / 2
-    )
+    return vee(np.transpose(r, (0, 2, 1)) @ np.gradient(r, dt, axis=0))
 
 
 def momentum_consistent(
