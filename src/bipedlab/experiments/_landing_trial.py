@@ -171,31 +171,20 @@ def _build(sc: LandingScenario, robot: Any) -> tuple[Any, Any, Any, Any, Any]:
 
     swing = SwingProfile.from_seed000()
     plan = sc.plan()
+    options = SimOptions(
+        noise=sc.noise,
+        seed=sc.seed,
+        servo_delay_s=sc.servo_delay_s,
+        control_period=sc.control_period_s,
+        drive="ideal",  # pinned until the landing experiment is rerun on "geared" (issue 11)
+    )
     if robot is None:
         base = get_robot("hansaram7")
         desc = dataclasses.replace(base, noise=dataclasses.replace(base.noise, fsr=sc.fsr_noise_N))
-        sim = Simulator(
-            desc,
-            SimOptions(
-                noise=sc.noise,
-                seed=sc.seed,
-                servo_delay_s=sc.servo_delay_s,
-                control_period=sc.control_period_s,
-                drive="ideal",  # pinned until the landing experiment is rerun on "geared"
-            ),
-        )
-        return sim, desc, plan, swing, sc.popc
+        return Simulator(desc, options), desc, plan, swing, sc.popc
     from bipedlab.sim import UserSimulator
 
-    sim = UserSimulator(
-        robot,
-        SimOptions(
-            noise=sc.noise,
-            seed=sc.seed,
-            servo_delay_s=sc.servo_delay_s,
-            control_period=sc.control_period_s,
-        ),
-    )
+    sim = UserSimulator(robot, options)
     from bipedlab.sim._walk import gait_for
 
     desc = sim.robot
