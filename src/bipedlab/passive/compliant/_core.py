@@ -287,6 +287,20 @@ def knee_torque(phi, phid, latched, prm):
 
 
 @_jit
+def _add_point_force(rhs, coef, y, na, fx, fy):
+    """Add the generalised force of a point force ``(fx, fy)`` to ``rhs``: the point's
+    coefficients ``coef`` over the link angles (a row of ``C`` or ``FC``, the convention of
+    :func:`mass_matrix`) give its Jacobian; the base coordinates take the force itself."""
+    rhs[0] += fx
+    rhs[1] += fy
+    for k in range(na):
+        c = coef[k]
+        if c != 0.0:
+            th = y[2 + k]
+            rhs[2 + k] += -c * math.cos(th) * fx - c * math.sin(th) * fy
+
+
+@_jit
 def dynamics(y, ch, prm, armed, latched, dy, M, rhs):
     """Time derivative ``dy`` of the state ``y``; ``M`` (nq x nq) and ``rhs`` (nq) are scratch."""
     nq, mass, inertia, ang, C, FC, fang, knees = ch
@@ -307,13 +321,7 @@ def dynamics(y, ch, prm, armed, latched, dy, M, rhs):
                 ay -= c * math.cos(th) * w * w
         fx = m * (0.0 - ax)
         fy = m * (-g - ay)
-        rhs[0] += fx
-        rhs[1] += fy
-        for k in range(na):
-            c = C[b, k]
-            if c != 0.0:
-                th = y[2 + k]
-                rhs[2 + k] += -c * math.cos(th) * fx - c * math.sin(th) * fy
+        _add_point_force(rhs, C[b], y, na, fx, fy)
     power = 0.0
     dy[2 * nq] = 0.0
     dy[2 * nq + 1] = 0.0
@@ -328,13 +336,7 @@ def dynamics(y, ch, prm, armed, latched, dy, M, rhs):
                 continue
             fx = F[i, 0] * nx + F[i, 1] * ct
             fy = F[i, 0] * ny + F[i, 1] * st
-            rhs[0] += fx
-            rhs[1] += fy
-            for k in range(na):
-                c = FC[i, k]
-                if c != 0.0:
-                    th = y[2 + k]
-                    rhs[2 + k] += -c * math.cos(th) * fx - c * math.sin(th) * fy
+            _add_point_force(rhs, FC[i], y, na, fx, fy)
             rhs[2 + fang[i]] += R * (ct * fx + st * fy)
             power += fx * fk[i, 2] + fy * fk[i, 3]
             if armed[i] and fk[i, 0] > 0.0:
