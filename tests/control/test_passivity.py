@@ -204,43 +204,28 @@ def test_recovery_gains_give_double_discrete_pole_and_stability_region_checked()
         _params(recovery_D=2.0)
 
 
+#: seed 000's robot as the boundary sees it (hand-computed expectations below use these numbers)
+_HANSARAM7 = dict(
+    mass_kg=5.3,
+    leg_mass_kg=1.0,
+    sole_half_width_m=0.02,
+    foot_separation_m=0.07,
+    com_height_m=0.25,
+    hip_to_support_m=0.05,
+)
+
+
 def test_stable_boundary_hand_computed_and_keeps_zmp_at_margin():
-    dz_max, dz_rate = stable_boundary(
-        mass_kg=5.3,
-        leg_mass_kg=1.0,
-        sole_half_width_m=0.02,
-        foot_separation_m=0.07,
-        com_height_m=0.25,
-        hip_to_support_m=0.05,
-        dt=0.005,
-        zmp_margin=0.5,
-    )
+    dz_max, dz_rate = stable_boundary(**_HANSARAM7, dt=0.005, zmp_margin=0.5)
     assert dz_max == pytest.approx(0.5 * 0.02 * 0.07 / 0.25, rel=1e-12)
     assert dz_rate == pytest.approx(0.5 * 0.02 * 5.3 * 9.81 * 0.005**2 / (1.0 * 0.05), rel=1e-12)
     # the leg's reaction m_leg * dz/dt^2 at lever 0.05 m over the weight is the allowed ZMP shift
     assert 1.0 * dz_rate / 0.005**2 * 0.05 / (5.3 * 9.81) == pytest.approx(0.01, rel=1e-12)
     # the boundary grows with dt^2 (a longer sample allows a larger change at the same ZMP shift)
-    _, dz_rate2 = stable_boundary(
-        mass_kg=5.3,
-        leg_mass_kg=1.0,
-        sole_half_width_m=0.02,
-        foot_separation_m=0.07,
-        com_height_m=0.25,
-        hip_to_support_m=0.05,
-        dt=0.010,
-        zmp_margin=0.5,
-    )
+    _, dz_rate2 = stable_boundary(**_HANSARAM7, dt=0.010, zmp_margin=0.5)
     assert dz_rate2 == pytest.approx(4.0 * dz_rate, rel=1e-12)
     with pytest.raises(ParameterError, match="leg_mass_kg"):
-        stable_boundary(
-            mass_kg=5.3,
-            leg_mass_kg=6.0,
-            sole_half_width_m=0.02,
-            foot_separation_m=0.07,
-            com_height_m=0.25,
-            hip_to_support_m=0.05,
-            dt=0.005,
-        )
+        stable_boundary(**{**_HANSARAM7, "leg_mass_kg": 6.0}, dt=0.005)
 
 
 def test_from_paper_values():

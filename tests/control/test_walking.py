@@ -220,7 +220,7 @@ def test_foot_damping_torque_error_decays_with_t_torque():
 
 
 def test_design_derives_gains_and_checks_them():
-    p = WalkingStabilizerParams.design(
+    hrp = dict(  # HRP-2LR-like numbers: 31 kg at 0.6 m, 0.17 m sole
         com_height=0.6,
         mass=31.0,
         dt=0.005,
@@ -228,6 +228,7 @@ def test_design_derives_gains_and_checks_them():
         rocking_stiffness=3333.0,
         sole_length=0.17,
     )
+    p = WalkingStabilizerParams.design(**hrp)
     assert p.omega == pytest.approx(OMEGA, rel=1e-12)
     assert p.k_dcm == pytest.approx(OMEGA, rel=1e-12)
     assert p.foot_damping == pytest.approx(5714.0 * 0.05, rel=1e-12)
@@ -236,34 +237,11 @@ def test_design_derives_gains_and_checks_them():
     assert p.k_zmp == pytest.approx(k_eff / (1 - 2 * k_eff / OMEGA), rel=1e-12)
     assert p.t_bias == pytest.approx(8 / OMEGA, rel=1e-12)
     with pytest.raises(ParameterError, match="rocking_stiffness"):  # softer than gravity
-        WalkingStabilizerParams.design(
-            com_height=0.6,
-            mass=31.0,
-            dt=0.005,
-            ankle_stiffness=5714.0,
-            rocking_stiffness=100.0,
-            sole_length=0.17,
-        )
+        WalkingStabilizerParams.design(**{**hrp, "rocking_stiffness": 100.0})
     with pytest.raises(ParameterError, match="t_torque"):  # below two control periods
-        WalkingStabilizerParams.design(
-            com_height=0.6,
-            mass=31.0,
-            dt=0.005,
-            ankle_stiffness=5714.0,
-            rocking_stiffness=3333.0,
-            sole_length=0.17,
-            t_torque=0.005,
-        )
+        WalkingStabilizerParams.design(**hrp, t_torque=0.005)
     with pytest.raises(ParameterError, match="t_recover"):  # ankle too soft to hold m g z
-        WalkingStabilizerParams.design(
-            com_height=0.6,
-            mass=31.0,
-            dt=0.005,
-            ankle_stiffness=5714.0,
-            rocking_stiffness=3333.0,
-            sole_length=0.17,
-            t_recover=5.0,
-        )
+        WalkingStabilizerParams.design(**hrp, t_recover=5.0)
     with pytest.raises(ParameterError, match="k_zmp"):
         WalkingStabilizerParams(omega=4.0, k_zmp=-1.0)
 

@@ -99,7 +99,11 @@ def test_sweep_cli_bad_scheduler_is_one_line_exit_2(address, tmp_path):
     assert time.perf_counter() - t0 < 60.0  # nothing listening: the 5 s connect timeout
 
 
-def test_basin_cli_malformed_scheduler_is_one_line_exit_2(tmp_path):
+@pytest.mark.parametrize(
+    "address",
+    ["not a url", pytest.param("tcp://127.0.0.1:1", marks=pytest.mark.slow)],  # 5 s timeout
+)
+def test_basin_cli_bad_scheduler_is_one_line_exit_2(address, tmp_path):
     r = _cli(
         "passive",
         "basin",
@@ -109,27 +113,8 @@ def test_basin_cli_malformed_scheduler_is_one_line_exit_2(tmp_path):
         "--executor",
         "dask",
         "--scheduler",
-        "not a url",
+        address,
         "--out",
         str(tmp_path / "b.png"),
     )
-    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "not a url" in r.stderr, r.stderr
-
-
-@pytest.mark.slow
-def test_basin_cli_unreachable_scheduler_is_one_line_exit_2(tmp_path):
-    r = _cli(
-        "passive",
-        "basin",
-        "compass",
-        "--n",
-        "4",
-        "--executor",
-        "dask",
-        "--scheduler",
-        "tcp://127.0.0.1:1",
-        "--out",
-        str(tmp_path / "b.png"),
-    )
-    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
-    assert "tcp://127.0.0.1:1" in r.stderr
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and address in r.stderr, r.stderr
