@@ -147,6 +147,17 @@ class RunningController:
             stiffness :func:`~bipedlab.controllers.leg_stiffness` of ``robot`` and ``pattern``:
             each support sole's height reference is lowered while its measured force is below
             the designed one and raised while above.
+        landing_clearance_m: eleventh round (not in seed 001, docs/running.md "Eleventh
+            round"): the landing foot's sole is raised by up to this much [m], in [0, 0.02]
+            (0 = off), over each flight that ends in its landing: ``c (1 - cos(pi s)) / 2``
+            with ``s`` the fraction of the flight done (``c`` at the designed touchdown, zero
+            rate at both ends), then lowered back to the design as ``c (1 + cos(pi s)) / 2``
+            over the first ``landing_clearance_release_s`` of the support (``s`` the fraction
+            of that time done). Aimed at the early touch of a late, low flight: the designed
+            foot reaches the floor at the designed touchdown while the real body, launched
+            ~30 ms late, is at its apex there.
+        landing_clearance_release_s: how long into the support the clearance is given back
+            [s], in (0, 0.2].
     """
 
     def __init__(
@@ -179,6 +190,8 @@ class RunningController:
         support_wait_s: float = 0.0,
         support_wait_after_contact: bool = False,
         support_force_hz: float = 0.0,
+        landing_clearance_m: float = 0.0,
+        landing_clearance_release_s: float = 0.06,
     ) -> None:
         for name, flag in (
             ("hold_in_flight", hold_in_flight),
@@ -275,6 +288,17 @@ class RunningController:
                     stop = j + int(run[0]) if run.size else stop
                     self._wait_foot[j:stop] = int(np.flatnonzero(c)[0])
                     self._wait_start[j:stop] = j
+        self._clearance = self._landing_clearance(
+            check_range("landing_clearance_m", landing_clearance_m, 0.0, 0.02, unit="m"),
+            check_range(
+                "landing_clearance_release_s",
+                landing_clearance_release_s,
+                0.0,
+                0.2,
+                lo_open=True,
+                unit="s",
+            ),
+        )
         self.kalman = AttitudeKalman(KALMAN)
         self.heading: HeadingController | None = None
         hp = HeadingParams.designed(
@@ -286,6 +310,28 @@ class RunningController:
         if heading:
             self.heading = HeadingController(hp)
         self.reset()
+
+    def _landing_clearance(self, c: float, release_s: float) -> FloatArray | None:
+        """Per pattern sample and foot, the ``landing_clearance_m`` raise of the sole (N, 2)
+        [m] (see the class), or ``None`` when it is off."""
+        if c == 0.0:
+            return None
+        pat = self.pattern
+        n = len(pat)
+        out = np.zeros((n, 2))
+        fl = (pat.phase == PHASE_CODES.index(RunPhase.FLIGHT)).astype(np.int8)
+        edges = np.flatnonzero(np.diff(np.r_[0, fl, 0]))
+        rel = max(1, int(round(release_s / self.dt)))
+        for a, b in zip(edges[::2], edges[1::2], strict=True):
+            foot = int(self._land[a])
+            if foot < 0 or b >= n:
+                continue
+            s = (np.arange(a, b) - a + 1) / (b - a)  # 1 at the flight's last sample
+            out[a:b, foot] = c * (1.0 - np.cos(np.pi * s)) / 2.0
+            stop = min(n, b + rel)
+            s = (np.arange(b, stop) - b) / rel  # 0 at the touchdown sample
+            out[b:stop, foot] = np.maximum(out[b:stop, foot], c * (1.0 + np.cos(np.pi * s)) / 2.0)
+        return out
 
     def reset(self) -> None:
         """Back to the pattern's start."""
@@ -402,6 +448,8 @@ class RunningController:
         dz_ff = (
             np.zeros(2) if self.leg_stiffness is None else -pat.f_d[j, :, 2] / self.leg_stiffness
         )
+        if self._clearance is not None:
+            dz_ff = dz_ff + self._clearance[j]
         foot_yaw = np.zeros(2)
         if self.heading is not None and self.stab is not None:
             sup = f[:, 2] >= self.stab.params.contact_force_N
@@ -412,7 +460,7 @@ class RunningController:
         sat = False
         lg_dc = np.zeros(3)
         if self.stab is None:
-            if self.leg_stiffness is None and not extended:
+            if self.leg_stiffness is None and self._clearance is None and not extended:
                 q = q_d.copy()
             else:
                 pf = p_feet_d.copy()
