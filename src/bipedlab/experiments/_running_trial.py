@@ -243,6 +243,11 @@ THIRD_ROUND: dict[str, Any] = {"heading": True, "lead_s": 0.005, "flight_hold_li
 #: 0.7 Hz; bounded at +-3 cm, held in measured flights; not in seed 001), aimed at the steady
 #: LIP offset the servo lag leaves
 FOURTH_ROUND: dict[str, Any] = dict(THIRD_ROUND, lip_integral_hz=0.2)
+#: the eleventh round's closed-loop settings (issue 12, docs/running.md "Eleventh round",
+#: chosen on noise seeds 10-29, confirmed on 30-49): :data:`FOURTH_ROUND` plus a 3 mm
+#: landing-foot clearance (raised smoothly over each flight, given back over the support's
+#: first 60 ms; not in seed 001), aimed at the early touch of a late, low flight
+ELEVENTH_ROUND: dict[str, Any] = dict(FOURTH_ROUND, landing_clearance_m=0.003)
 #: whether the experiment's closed loop has the first pass's additions (second pass: no, the
 #: seed's stabiliser alone runs the second-pass pattern with one flight per step in 98 % of
 #: the steps on 10 seeds, the additions in 75 %; docs/running.md)
@@ -259,7 +264,8 @@ def closed_loop_settings(
     absolute impact-absorber thresholds (410 / 400 N), nothing of the first pass added (the
     near-flat support force of :data:`PATTERN` keeps the designed force below them); third
     round: :data:`THIRD_ROUND` (heading control, 5 ms lead, posture-only flight hold); fourth
-    round: :data:`FOURTH_ROUND` (and the LIP loop's slow integral action). With
+    round: :data:`FOURTH_ROUND` (and the LIP loop's slow integral action); eleventh round:
+    :data:`ELEVENTH_ROUND` (and the 3 mm landing-foot clearance). With
     ``additions`` the first pass's three additions as well: the design-relative impact absorber, the touchdown event
     (:data:`TIMING`, with the references advancing through its hold) and the leg-compliance
     feed-forward at :func:`leg_stiffness`.
@@ -270,9 +276,9 @@ def closed_loop_settings(
     if not isinstance(additions, bool):
         raise ParameterError("additions", "true or false", additions)
     if not additions:
-        return dict(GAINS), dict(FOURTH_ROUND)
+        return dict(GAINS), dict(ELEVENTH_ROUND)
     return dict(GAINS, **IMPACT), dict(
-        FOURTH_ROUND, **TIMING, leg_stiffness=leg_stiffness(robot, pattern)
+        ELEVENTH_ROUND, **TIMING, leg_stiffness=leg_stiffness(robot, pattern)
     )
 
 

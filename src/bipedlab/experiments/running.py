@@ -6,8 +6,9 @@ Runs, on the simulated HRP-2LR with the realism options of
 * open loop: the running pattern alone;
 * closed loop: the pattern through the full seed 001 stabiliser, with the third round's
   settings beyond the paper (issue 12: heading control, references 5 ms ahead, the flight
-  hold on the posture loop only; ``THIRD_ROUND``) and the fourth round's LIP-loop integral
-  (``FOURTH_ROUND``);
+  hold on the posture loop only; ``THIRD_ROUND``), the fourth round's LIP-loop integral
+  (``FOURTH_ROUND``) and the eleventh round's 3 mm landing-foot clearance
+  (``ELEVENTH_ROUND``); the full run has the fourth round's loop beside it;
 * stepping in place (seed 001 Fig. 13) in closed loop;
 * an ablation: the closed loop with each component switched off in turn;
 * the PO/PC landing controller of seed 000 in the impact absorber's slot.
@@ -40,6 +41,7 @@ from bipedlab.control.distribution import SEED001_FOOT_NUMBER
 from bipedlab.experiments._running_realism import RunningRealism, sim_robot
 from bipedlab.experiments._running_seeds import SEEDS, seed_runs, seed_statistics
 from bipedlab.experiments._running_trial import (
+    ELEVENTH_ROUND,
     FOURTH_ROUND,
     GAINS,
     IMPACT,
@@ -452,6 +454,7 @@ FIRST_PASS: dict[str, Any] = {
     "lead_s": 0.0,
     "flight_hold_lip": True,
     "lip_integral_hz": 0.0,
+    "landing_clearance_m": 0.0,
 }
 #: the second pass's closed loop (no third- or fourth-round setting: no heading control, no
 #: lead, the flight hold on both loops, no LIP integral)
@@ -460,6 +463,7 @@ SECOND_PASS: dict[str, Any] = {
     "lead_s": 0.0,
     "flight_hold_lip": True,
     "lip_integral_hz": 0.0,
+    "landing_clearance_m": 0.0,
 }
 #: the ablation: each component removed in turn (running_trial parameters)
 ABLATION: dict[str, dict[str, Any]] = {
@@ -472,6 +476,7 @@ ABLATION: dict[str, dict[str, Any]] = {
     "servo_lead_off": {"lead_s": 0.0},
     "lip_flight_hold": {"flight_hold_lip": True},
     "lip_integral_off": {"lip_integral_hz": 0.0},
+    "landing_clearance_off": {"landing_clearance_m": 0.0},
 }
 #: the open-vs-closed-loop disturbance search (docs/running.md, second pass, committed before
 #: the reruns): variable, grid (searched upward, the first point the default), realistic
@@ -630,6 +635,8 @@ def run(out_dir: Path, *, quick: bool = False, workers: int | None = None) -> di
         variants.update(
             {
                 "closed_loop_second_pass": dict(base, **SECOND_PASS),
+                # the fourth round's loop (the eleventh round's without the landing clearance)
+                "closed_loop_without_clearance": dict(base, landing_clearance_m=0.0),
                 "closed_loop_static_pattern": dict(base, momentum_iterations=0),
                 "open_loop_static_pattern": dict(base, closed_loop=False, momentum_iterations=0),
                 "closed_loop_first_pass_design": dict(base, **FIRST_PASS),
@@ -734,6 +741,7 @@ def run(out_dir: Path, *, quick: bool = False, workers: int | None = None) -> di
             "gains": GAINS,
             "closed_loop_third_round": THIRD_ROUND,
             "closed_loop_fourth_round": FOURTH_ROUND,
+            "closed_loop_eleventh_round": ELEVENTH_ROUND,
             "closed_loop_additions": "none (second pass); closed_loop_with_additions: "
             + json.dumps({**TIMING, **IMPACT, "leg_stiffness": "leg_stiffness(robot, pattern)"}),
             "speed_curve": None
