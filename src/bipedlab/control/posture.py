@@ -142,7 +142,7 @@ class BodyPostureController:
         self.accel = acc
         self.rates = self.rates + p.dt * acc
         new = self.angles + p.dt * self.rates
-        clipped = np.clip(new, -p.max_angle_rad, p.max_angle_rad)
+        clipped: FloatArray = np.clip(new, -p.max_angle_rad, p.max_angle_rad)
         self.rates = np.where(clipped != new, 0.0, self.rates)
         self.angles = clipped
         if p.integral_hz == 0.0:
