@@ -49,6 +49,7 @@ __all__ = [
     "TASK_PARAMS",
     "THIRD_ROUND",
     "FOURTH_ROUND",
+    "ELEVENTH_ROUND",
     "TIMING",
     "TrialResult",
     "closed_loop_settings",
